@@ -1,0 +1,91 @@
+//! The app's errors and their exit codes.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Exit codes (documented in docs/cli.md).
+pub mod exit {
+    /// Bad command-line arguments (clap's own code).
+    pub const USAGE: u8 = 2;
+    /// The config file is unreadable, malformed, misspelt or out of range.
+    pub const CONFIG: u8 = 3;
+    /// The robot cannot do what was asked (a foot out of reach, a joint past
+    /// its limit, legs overlapping, a singular pose) at some leg and time.
+    pub const INFEASIBLE: u8 = 4;
+    /// An output could not be written.
+    pub const OUTPUT: u8 = 5;
+}
+
+/// Everything that ends a `tripod` command with an error.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum AppError {
+    /// Bad arguments (with clap's message, which includes the usage).
+    #[error("{0}")]
+    Usage(String),
+    /// A bad command-line value that clap cannot check.
+    #[error("{arg}: {message}")]
+    Argument {
+        /// The argument.
+        arg: &'static str,
+        /// What is wrong and the allowed range.
+        message: String,
+    },
+    /// A config error (names its file, line, key and range).
+    #[error(transparent)]
+    Config(#[from] tripod_config::Error),
+    /// The planned gait is infeasible.
+    #[error("{config}: gait: {cause}")]
+    Gait {
+        /// The config's source.
+        config: String,
+        /// What failed, where and when.
+        cause: tripod_gait::Error,
+    },
+    /// A kinematic query failed.
+    #[error("{config}: {cause}")]
+    Kinematics {
+        /// The config's source.
+        config: String,
+        /// What failed.
+        cause: tripod_kinematics::Error,
+    },
+    /// An output could not be written.
+    #[error("{}: cannot write: {cause}", path.display())]
+    Output {
+        /// The file or folder.
+        path: PathBuf,
+        /// Why.
+        cause: std::io::Error,
+    },
+}
+
+impl AppError {
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            AppError::Usage(_) | AppError::Argument { .. } => exit::USAGE,
+            AppError::Config(_) => exit::CONFIG,
+            AppError::Gait { .. } | AppError::Kinematics { .. } => exit::INFEASIBLE,
+            AppError::Output { .. } => exit::OUTPUT,
+        }
+    }
+
+    /// Prints the error on stderr (one line, `error: ...`, then its causes)
+    /// and returns the exit code.
+    pub fn report(&self) -> ExitCode {
+        match self {
+            AppError::Usage(msg) => eprint!("{msg}"),
+            _ => {
+                let mut msg = format!("error: {self}");
+                let mut src = std::error::Error::source(self);
+                while let Some(s) = src {
+                    msg.push_str(&format!(": {s}"));
+                    src = s.source();
+                }
+                eprintln!("{msg}");
+            }
+        }
+        ExitCode::from(self.exit_code())
+    }
+}

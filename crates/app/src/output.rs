@@ -1,0 +1,86 @@
+//! Output files written atomically: to a temporary name in the same folder,
+//! then renamed over the target, so that a failed run never leaves a
+//! half-written file where a good one stood.
+
+use crate::AppError;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// A file being written; [`AtomicFile::commit`] puts it in place, dropping
+/// it without committing removes the temporary.
+pub struct AtomicFile {
+    target: PathBuf,
+    tmp: PathBuf,
+    writer: Option<BufWriter<File>>,
+}
+
+impl AtomicFile {
+    /// Starts writing `target` (creating its folder if needed).
+    pub fn create(target: &Path) -> Result<Self, AppError> {
+        let dir = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::create_dir_all(dir).map_err(|cause| AppError::Output {
+            path: dir.to_path_buf(),
+            cause,
+        })?;
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+        let file = File::create(&tmp).map_err(|cause| AppError::Output {
+            path: tmp.clone(),
+            cause,
+        })?;
+        Ok(Self {
+            target: target.to_path_buf(),
+            tmp,
+            writer: Some(BufWriter::new(file)),
+        })
+    }
+
+    /// The writer.
+    pub fn writer(&mut self) -> &mut BufWriter<File> {
+        self.writer
+            .as_mut()
+            .expect("writer is present until commit")
+    }
+
+    /// The error for a failed write to this file.
+    pub fn error(&self, cause: std::io::Error) -> AppError {
+        AppError::Output {
+            path: self.target.clone(),
+            cause,
+        }
+    }
+
+    /// Flushes, syncs and renames the file into place.
+    pub fn commit(mut self) -> Result<(), AppError> {
+        let mut w = self.writer.take().expect("writer is present until commit");
+        w.flush().map_err(|c| self.error(c))?;
+        let file = w.into_inner().map_err(|e| self.error(e.into_error()))?;
+        file.sync_all().map_err(|c| self.error(c))?;
+        std::fs::rename(&self.tmp, &self.target).map_err(|c| self.error(c))?;
+        Ok(())
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.writer.take().is_some() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// Writes `bytes` to `target` atomically.
+pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<(), AppError> {
+    let mut f = AtomicFile::create(target)?;
+    f.writer()
+        .write_all(bytes)
+        .map_err(|c| AtomicFile::error(&f, c))?;
+    f.commit()
+}
