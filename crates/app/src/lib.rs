@@ -47,7 +47,6 @@ pub enum Command {
         #[arg(
             long,
             value_delimiter = ',',
-            num_args = 2,
             allow_negative_numbers = true,
             requires = "leg"
         )]
@@ -64,7 +63,6 @@ pub enum Command {
         #[arg(
             long,
             value_delimiter = ',',
-            num_args = 2,
             allow_negative_numbers = true,
             requires = "leg"
         )]
