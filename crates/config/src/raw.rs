@@ -376,7 +376,7 @@ fn validate(cx: &Ctx<'_>, raw: RawConfig) -> Result<RobotConfig, Error> {
         },
     )
     .map_err(|e| {
-        let i = e.leg().clamp(1, 3) - 1;
+        let i = e.leg().unwrap_or(1).clamp(1, 3) - 1;
         cx.infeasible(
             legs_raw[i].mount_deg.span(),
             &format!("legs[{}].mount_deg", i + 1),

@@ -161,10 +161,13 @@ impl Leg {
         if !p.mount.is_finite() {
             return Err(Error::NotFinite { leg, name: "mount" });
         }
-        for (name, lim) in [
+        for (j, (name, lim)) in [
             ("joint 1 limits", p.limits[0]),
             ("joint 2 limits", p.limits[1]),
-        ] {
+        ]
+        .into_iter()
+        .enumerate()
+        {
             if !(lim.min.is_finite() && lim.max.is_finite()) {
                 return Err(Error::NotFinite { leg, name });
             }
@@ -172,11 +175,11 @@ impl Leg {
                 || lim.max > std::f64::consts::PI
                 || lim.min >= lim.max
             {
-                return Err(Error::Parameter {
+                return Err(Error::Limits {
                     leg,
-                    name,
-                    value: lim.min,
-                    allowed: "-180 deg <= min < max <= 180 deg",
+                    joint: j + 1,
+                    min: lim.min,
+                    max: lim.max,
                 });
             }
         }
@@ -325,9 +328,16 @@ impl Leg {
                 max,
             });
         }
-        // Eq. (2).
-        let c3 = ((dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
-        let s3 = ((1.0 - c3) * (1.0 + c3)).sqrt();
+        // Eq. (2), c3 = (|d|^2 - L1^2 - L2^2) / (2 L1 L2), evaluated through
+        // its factored complements so that neither edge of the annulus
+        // cancels digits:
+        //   1 - c3 = (L1 + L2 - d)(L1 + L2 + d) / (2 L1 L2)
+        //   1 + c3 = (d - |L1 - L2|)(d + |L1 - L2|) / (2 L1 L2)
+        let two_l1l2 = 2.0 * l1 * l2;
+        let one_minus = ((max - dist) * (max + dist) / two_l1l2).clamp(0.0, 2.0);
+        let one_plus = ((dist - min) * (dist + min) / two_l1l2).clamp(0.0, 2.0);
+        let c3 = (0.5 * (one_plus - one_minus)).clamp(-1.0, 1.0);
+        let s3 = (one_minus * one_plus).sqrt();
         Ok((c3, s3, d.y.atan2(d.x)))
     }
 

@@ -59,6 +59,31 @@ pub enum Error {
         /// The allowed range, in words.
         allowed: &'static str,
     },
+    /// A joint's limits are not `-180 deg <= min < max <= 180 deg`.
+    #[error(
+        "leg {leg}: joint {joint} limits [{:.3}, {:.3}] deg are out of range (allowed: -180 deg <= min < max <= 180 deg)",
+        min.to_degrees(), max.to_degrees()
+    )]
+    Limits {
+        /// The leg.
+        leg: usize,
+        /// The joint: 1 (hip) or 2 (knee).
+        joint: usize,
+        /// Lower limit, rad.
+        min: Real,
+        /// Upper limit, rad.
+        max: Real,
+    },
+    /// A robot-wide workspace parameter is out of its range.
+    #[error("workspace: {name} = {value} is out of range (allowed: {allowed})")]
+    Workspace {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: Real,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
     /// The foot target lies outside the reach annulus `|L1 - L2| <= d <= L1 + L2`.
     #[error(
         "leg {leg}: foot out of reach: hip-to-foot distance {distance:.6} m is outside [{min:.6}, {max:.6}] m"
@@ -154,9 +179,9 @@ pub enum Error {
 }
 
 impl Error {
-    /// The leg (1-based) the error is about.
-    pub fn leg(&self) -> usize {
-        match self {
+    /// The leg (1-based) the error is about, if it is about one.
+    pub fn leg(&self) -> Option<usize> {
+        Some(match self {
             Error::Parameter { leg, .. }
             | Error::Unreachable { leg, .. }
             | Error::JointLimit { leg, .. }
@@ -164,7 +189,9 @@ impl Error {
             | Error::Overlap { leg, .. }
             | Error::Trunk { leg, .. }
             | Error::NoFeasibleBranch { leg, .. }
+            | Error::Limits { leg, .. }
             | Error::NotFinite { leg, .. } => *leg,
-        }
+            Error::Workspace { .. } => return None,
+        })
     }
 }

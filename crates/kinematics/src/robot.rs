@@ -132,8 +132,7 @@ impl Robot {
     pub fn new(legs: [Leg; 3], workspace: Workspace) -> Result<Self, Error> {
         use std::f64::consts::{PI, TAU};
         if !(workspace.clearance.is_finite() && workspace.clearance >= 0.0) {
-            return Err(Error::Parameter {
-                leg: 1,
+            return Err(Error::Workspace {
                 name: "clearance",
                 value: workspace.clearance,
                 allowed: ">= 0 m",
@@ -143,8 +142,7 @@ impl Robot {
             && workspace.singularity_margin >= 0.0
             && workspace.singularity_margin < PI / 2.0)
         {
-            return Err(Error::Parameter {
-                leg: 1,
+            return Err(Error::Workspace {
                 name: "singularity_margin",
                 value: workspace.singularity_margin,
                 allowed: "0 <= margin < 90 deg",
@@ -170,13 +168,15 @@ impl Robot {
         });
         let mut out = Vec::with_capacity(3);
         for (i, &(ccw_gap, ccw_leg, cw_gap, cw_leg)) in gaps.iter().enumerate() {
-            let width = (ccw_gap + cw_gap) / 2.0;
-            if ccw_gap < 1e-9 || cw_gap < 1e-9 || width >= PI {
+            // Every gap between neighbouring mounts under 180 deg: the side
+            // lines then close a triangle around the centroid, and every
+            // sector (half of each adjacent gap) is convex.
+            if ccw_gap < 1e-9 || cw_gap < 1e-9 || ccw_gap > PI - 1e-6 || cw_gap > PI - 1e-6 {
                 return Err(Error::Parameter {
                     leg: i + 1,
                     name: "mount",
                     value: legs[i].params().mount,
-                    allowed: "distinct mounting angles, each leg's sector (half-way to its neighbours) narrower than 180 deg",
+                    allowed: "distinct mounting angles, less than 180 deg between neighbours",
                 });
             }
             let m = legs[i].params().mount;

@@ -50,6 +50,19 @@ pub enum Error {
         /// The value given, s.
         tf: Real,
     },
+    /// The inputs are finite but the profile's acceleration `4 K (qf - q0) / tf^2`
+    /// is not representable (overflows or underflows).
+    #[error(
+        "q0 = {q0}, qf = {qf}, tf = {tf} s give a blend acceleration outside the floating-point range (allowed: |4 K (qf - q0) / tf^2| finite and non-zero for qf != q0)"
+    )]
+    Scale {
+        /// Start value.
+        q0: Real,
+        /// End value.
+        qf: Real,
+        /// Duration, s.
+        tf: Real,
+    },
     /// An end point is NaN or infinite.
     #[error("{name} = {value} is not finite")]
     NotFinite {
@@ -102,6 +115,11 @@ impl Lspb {
         let delta = qf - q0;
         let acc = k * 4.0 * delta / (tf * tf);
         let tb = 0.5 * tf * (1.0 - ((k - 1.0) / k).sqrt());
+        // Extreme but finite inputs can overflow `acc` or `delta`, or
+        // underflow `tf^2`; such a profile cannot be evaluated faithfully.
+        if !(acc.is_finite() && delta.is_finite() && tb > 0.0 && (acc != 0.0 || delta == 0.0)) {
+            return Err(Error::Scale { q0, qf, tf });
+        }
         Ok(Self {
             q0,
             qf,
@@ -144,6 +162,8 @@ impl Lspb {
     /// Position, speed and acceleration at `t` s (clamped to `[0, tf]`; a NaN
     /// `t` counts as before the start).
     #[inline]
+    // `!(t > 0.0)` on purpose: a NaN time takes the first branch.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn sample(&self, t: Real) -> Sample {
         let (tf, tb, acc) = (self.tf, self.tb, self.acc);
         if !(t > 0.0) {
