@@ -42,6 +42,14 @@ pub enum AppError {
         /// What failed, where and when.
         cause: tripod_gait::Error,
     },
+    /// The control tick failed (gait or dynamics, with the time).
+    #[error("{config}: {cause}")]
+    Sim {
+        /// The config's source.
+        config: String,
+        /// What failed.
+        cause: tripod_sim::Error,
+    },
     /// A kinematic query failed.
     #[error("{config}: {cause}")]
     Kinematics {
@@ -66,7 +74,7 @@ impl AppError {
         match self {
             AppError::Usage(_) | AppError::Argument { .. } => exit::USAGE,
             AppError::Config(_) => exit::CONFIG,
-            AppError::Gait { .. } | AppError::Kinematics { .. } => exit::INFEASIBLE,
+            AppError::Gait { .. } | AppError::Sim { .. } | AppError::Kinematics { .. } => exit::INFEASIBLE,
             AppError::Output { .. } => exit::OUTPUT,
         }
     }

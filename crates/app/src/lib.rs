@@ -11,6 +11,7 @@
 mod error;
 mod kin;
 mod output;
+mod report;
 mod simulate;
 
 pub use error::{AppError, exit};
@@ -80,16 +81,60 @@ pub enum Command {
         /// Output folder.
         #[arg(long, default_value = "results")]
         out: PathBuf,
-        /// Sample rate, Hz (1 to 100000).
-        #[arg(long, default_value_t = 1000.0)]
-        rate: f64,
-        /// Number of locomotion cycles (1 to 10000).
-        #[arg(long, default_value_t = 1)]
-        cycles: usize,
-        /// Gait mode, overriding the config's gait.mode.
-        #[arg(long, value_parser = ["paper", "fixed-feet"])]
-        mode: Option<String>,
+        /// How to run.
+        #[command(flatten)]
+        run: RunArgs,
     },
+    /// Torque statistics per leg and joint (min, max, RMS of every component,
+    /// peak power, energy), beside the paper's reported ranges. Writes nothing.
+    Report {
+        /// Robot config (TOML); default: the embedded paper robot.
+        config: Option<PathBuf>,
+        /// How to run.
+        #[command(flatten)]
+        run: RunArgs,
+    },
+}
+
+/// Options shared by the commands that run the motion.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// Sample rate, Hz (1 to 100000).
+    #[arg(long, default_value_t = 1000.0)]
+    pub rate: f64,
+    /// Number of locomotion cycles (1 to 10000).
+    #[arg(long, default_value_t = 1)]
+    pub cycles: usize,
+    /// Gait mode, overriding the config's gait.mode.
+    #[arg(long, value_parser = ["paper", "fixed-feet"])]
+    pub mode: Option<String>,
+    /// Torque model, overriding the config's dynamics.model.
+    #[arg(long, value_parser = ["paper", "rigid-body"])]
+    pub model: Option<String>,
+    /// Foot-reaction rule, overriding the config's dynamics.foot_reactions.
+    #[arg(long, value_parser = ["min-norm", "min-torque", "none"])]
+    pub reactions: Option<String>,
+}
+
+impl RunArgs {
+    /// Applies the overrides to `cfg`.
+    fn apply(&self, cfg: &mut RobotConfig) {
+        use tripod_dynamics::{FootReactions, Model};
+        use tripod_gait::GaitMode;
+        if let Some(m) = &self.mode {
+            cfg.gait.mode = if m == "paper" { GaitMode::Paper } else { GaitMode::FixedFeet };
+        }
+        if let Some(m) = &self.model {
+            cfg.dynamics.model = if m == "paper" { Model::Paper } else { Model::RigidBody };
+        }
+        if let Some(r) = &self.reactions {
+            cfg.dynamics.reactions = match r.as_str() {
+                "min-torque" => FootReactions::MinTorque,
+                "none" => FootReactions::None,
+                _ => FootReactions::MinNorm,
+            };
+        }
+    }
 }
 
 /// Parses `args` (the first is the program name) and runs the command.
@@ -119,24 +164,20 @@ where
         } => kin::fk(&load(config)?, leg, joints.as_deref()),
         Command::Ik { config, leg, foot } => kin::ik(&load(config)?, leg, foot.as_deref()),
         Command::Check { config } => kin::check(&load(config)?),
-        Command::Simulate {
-            config,
-            out,
-            rate,
-            cycles,
-            mode,
-        } => {
+        Command::Simulate { config, out, run } => {
             let mut cfg = load(config)?;
-            if let Some(m) = mode {
-                cfg.gait.mode = if m == "paper" {
-                    tripod_gait::GaitMode::Paper
-                } else {
-                    tripod_gait::GaitMode::FixedFeet
-                };
-            }
-            let opts = SimOptions { out, rate, cycles };
+            run.apply(&mut cfg);
+            let opts = SimOptions { out: Some(out), rate: run.rate, cycles: run.cycles };
             let summary = simulate(&cfg, &opts)?;
             print!("{}", summary.render());
+            Ok(())
+        }
+        Command::Report { config, run } => {
+            let mut cfg = load(config)?;
+            run.apply(&mut cfg);
+            let opts = SimOptions { out: None, rate: run.rate, cycles: run.cycles };
+            let summary = simulate(&cfg, &opts)?;
+            print!("{}", report::render(&summary));
             Ok(())
         }
     }

@@ -1,4 +1,5 @@
-//! `tripod simulate`: sample the gait, write the time series, summarise.
+//! `tripod simulate` and `tripod report`: run the control tick over the
+//! motion, stream the time series, summarise.
 
 use crate::AppError;
 use crate::output::AtomicFile;
@@ -8,132 +9,147 @@ use std::time::Instant;
 use tripod_config::RobotConfig;
 use tripod_gait::{Gait, GaitMode, GaitSample, Phase};
 use tripod_geometry::Real;
+use tripod_sim::{Controller, Stats, Tick, TickData};
 
 /// What to simulate and where to write it.
 #[derive(Debug, Clone)]
 pub struct SimOptions {
-    /// Output folder.
-    pub out: PathBuf,
+    /// Output folder; `None`: write nothing (`tripod report`).
+    pub out: Option<PathBuf>,
     /// Sample rate, Hz.
     pub rate: Real,
     /// Number of cycles.
     pub cycles: usize,
 }
 
-/// Peaks of one joint in one phase.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
-pub struct Peaks {
-    /// Largest |speed|, rad/s.
-    pub speed: Real,
-    /// Largest |acceleration|, rad/s^2.
-    pub acceleration: Real,
-}
-
 /// What a run found.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone)]
 pub struct Summary {
     /// The config's name.
     pub robot: String,
+    /// The config's source.
+    pub source: String,
     /// The gait mode.
     pub mode: &'static str,
-    /// Samples written.
+    /// The torque model.
+    pub model: &'static str,
+    /// The foot-reaction rule.
+    pub reactions: &'static str,
+    /// Cycles run.
+    pub cycles: usize,
+    /// Sample rate, Hz.
+    pub rate: Real,
+    /// Samples taken.
     pub samples: usize,
-    /// The CSV written.
-    pub csv: PathBuf,
-    /// `[leg][joint]` peaks during swing.
-    pub swing: [[Peaks; 2]; 3],
-    /// `[leg][joint]` peaks during support.
-    pub support: [[Peaks; 2]; 3],
-    /// Per leg, the largest distance of the support foot from its contact
-    /// point in this run, m.
-    pub slide: [Real; 3],
-    /// The same in `paper` mode (sampled at the same rate), m.
+    /// The CSV written, if any.
+    pub csv: Option<PathBuf>,
+    /// Statistics of the run (slide: this run's mode).
+    pub stats: Stats,
+    /// Per leg, the largest support-foot slide in `paper` mode at the same rate, m.
     pub slide_paper: [Real; 3],
     /// Wall time of the run, s.
     pub seconds: Real,
 }
 
+/// The names used in configs and output.
+pub(crate) fn model_name(m: tripod_dynamics::Model) -> &'static str {
+    match m {
+        tripod_dynamics::Model::Paper => "paper",
+        tripod_dynamics::Model::RigidBody => "rigid-body",
+    }
+}
+
+pub(crate) fn reactions_name(r: tripod_dynamics::FootReactions) -> &'static str {
+    match r {
+        tripod_dynamics::FootReactions::MinNorm => "min-norm",
+        tripod_dynamics::FootReactions::MinTorque => "min-torque",
+        tripod_dynamics::FootReactions::None => "none",
+    }
+}
+
 impl Summary {
-    /// The summary as text for the terminal.
+    /// The summary as text for the terminal (what `tripod simulate` prints).
     pub fn render(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "{}: {} gait, {} samples -> {}",
-            self.robot,
-            self.mode,
-            self.samples,
-            self.csv.display()
+            "{}: {} gait, {} model, {} foot reactions, {} cycle(s) at {} Hz: {} samples",
+            self.robot, self.mode, self.model, self.reactions, self.cycles, self.rate, self.samples
         );
-        let _ = writeln!(s, "peak joint speed (rad/s) and acceleration (rad/s^2):");
-        let _ = writeln!(
-            s,
-            "  leg joint   swing speed   swing acc  support speed  support acc"
-        );
+        if let Some(csv) = &self.csv {
+            let _ = writeln!(s, "wrote {}", csv.display());
+        }
+        let _ = writeln!(s, "peak joint speed (rad/s) and acceleration (rad/s^2), swing vs support:");
+        let _ = writeln!(s, "  leg joint   swing speed   swing acc  support speed  support acc");
         for l in 0..3 {
             for j in 0..2 {
-                let (sw, su) = (self.swing[l][j], self.support[l][j]);
+                let st = &self.stats.joints[l][j];
                 let _ = writeln!(
                     s,
                     "  {:3} {:5} {:13.6} {:11.6} {:14.6} {:12.6}",
                     l + 1,
                     j + 1,
-                    sw.speed,
-                    sw.acceleration,
-                    su.speed,
-                    su.acceleration
+                    st.peak_speed_phase[0],
+                    st.peak_acc_phase[0],
+                    st.peak_speed_phase[1],
+                    st.peak_acc_phase[1]
                 );
             }
         }
-        let _ = writeln!(
-            s,
-            "support-foot slide (largest distance from its contact point, m):"
-        );
+        let _ = writeln!(s, "joint torque (N m): range over the run, peak |total| in swing vs support:");
+        let _ = writeln!(s, "  leg joint          min          max   swing peak support peak");
         for l in 0..3 {
-            let _ = writeln!(
-                s,
-                "  leg {}: {}: {:.3e}   paper: {:.3e}",
-                l + 1,
-                self.mode,
-                self.slide[l],
-                self.slide_paper[l]
-            );
+            for j in 0..2 {
+                let st = &self.stats.joints[l][j];
+                let _ = writeln!(
+                    s,
+                    "  {:3} {:5} {:12.5e} {:12.5e} {:12.5e} {:12.5e}",
+                    l + 1,
+                    j + 1,
+                    st.total.min,
+                    st.total.max,
+                    st.total_swing.peak(),
+                    st.total_support.peak()
+                );
+            }
+        }
+        let _ = writeln!(s, "support-foot slide (largest distance from its contact point, m):");
+        for l in 0..3 {
+            if self.mode == "paper" {
+                let _ = writeln!(s, "  leg {}: paper: {:.3e}", l + 1, self.stats.slide[l]);
+            } else {
+                let _ = writeln!(
+                    s,
+                    "  leg {}: {}: {:.3e}   paper mode would slide: {:.3e}",
+                    l + 1,
+                    self.mode,
+                    self.stats.slide[l],
+                    self.slide_paper[l]
+                );
+            }
         }
         let _ = writeln!(s, "run time: {:.3} s", self.seconds);
         s
     }
 }
 
-/// The sample times: `k / rate` up to the end, and the end itself.
-fn sample_count(duration: Real, rate: Real) -> usize {
-    (duration * rate - 1e-9).ceil().max(0.0) as usize + 1
-}
-
-fn time_of(k: usize, rate: Real, duration: Real) -> Real {
-    (k as Real / rate).min(duration)
-}
-
 fn gait_err(cfg: &RobotConfig) -> impl Fn(tripod_gait::Error) -> AppError + '_ {
-    move |cause| AppError::Gait {
-        config: cfg.source.clone(),
-        cause,
-    }
+    move |cause| AppError::Gait { config: cfg.source.clone(), cause }
 }
+
+fn sim_err(cfg: &RobotConfig) -> impl Fn(tripod_sim::Error) -> AppError + '_ {
+    move |cause| AppError::Sim { config: cfg.source.clone(), cause }
+}
+
+/// The torque components, in CSV column order.
+pub const COMPONENTS: [&str; 6] = ["inertial", "coriolis", "gravity", "body", "foot", "total"];
 
 /// The column names of the CSV, with units.
 pub fn columns() -> Vec<String> {
-    let mut c: Vec<String> = [
-        "t_s",
-        "cycle",
-        "stage",
-        "swing_leg",
-        "body_x_m",
-        "body_y_m",
-        "body_z_m",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let mut c: Vec<String> = ["t_s", "cycle", "stage", "swing_leg", "body_x_m", "body_y_m", "body_z_m"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
     for l in 1..=3 {
         for name in [
             "phase",
@@ -152,6 +168,13 @@ pub fn columns() -> Vec<String> {
         ] {
             c.push(format!("leg{l}_{name}"));
         }
+        for j in 1..=2 {
+            for comp in COMPONENTS {
+                c.push(format!("leg{l}_tau{j}_{comp}_Nm"));
+            }
+        }
+        c.push(format!("leg{l}_force_x_N"));
+        c.push(format!("leg{l}_force_y_N"));
     }
     c
 }
@@ -164,103 +187,126 @@ fn slide_of(gait: &Gait, s: &GaitSample, i: usize) -> Result<Real, tripod_gait::
     }
 }
 
-/// Runs the simulation and writes `simulation.csv` in the output folder.
-pub fn simulate(cfg: &RobotConfig, opts: &SimOptions) -> Result<Summary, AppError> {
-    let started = Instant::now();
-    if !(opts.rate.is_finite() && (1.0..=100_000.0).contains(&opts.rate)) {
+fn push_row(row: &mut Vec<String>, tick: &Tick, slides: &[Real; 3]) {
+    let s = &tick.gait;
+    row.clear();
+    row.push(format!("{:.6}", s.t));
+    row.push((s.cycle + 1).to_string());
+    row.push((s.stage + 1).to_string());
+    row.push((s.swing_leg + 1).to_string());
+    for v in [s.body.x, s.body.y, s.body.z] {
+        row.push(format!("{v:.9}"));
+    }
+    for (i, st) in s.legs.iter().enumerate() {
+        row.push(st.phase.name().to_string());
+        for v in [st.q[0], st.q[1], st.qd[0], st.qd[1], st.qdd[0], st.qdd[1]] {
+            row.push(format!("{v:.9e}"));
+        }
+        for v in [st.foot_world.x, st.foot_world.y, st.foot_world.z, st.foot_body.x, st.foot_body.y, slides[i]] {
+            row.push(format!("{v:.9e}"));
+        }
+        let p = &tick.torques.legs[i];
+        for j in 0..2 {
+            for v in [p.inertial[j], p.coriolis[j], p.gravity[j], p.body[j], p.foot[j], p.total[j]] {
+                row.push(format!("{v:.9e}"));
+            }
+        }
+        let f = tick.torques.feet[i];
+        row.push(format!("{:.9e}", f.x));
+        row.push(format!("{:.9e}", f.y));
+    }
+}
+
+/// Checks the run options.
+pub(crate) fn check_options(rate: Real, cycles: usize) -> Result<(), AppError> {
+    if !(rate.is_finite() && (1.0..=100_000.0).contains(&rate)) {
         return Err(AppError::Argument {
             arg: "--rate",
-            message: format!("{} Hz is out of range (allowed: 1 to 100000 Hz)", opts.rate),
+            message: format!("{rate} Hz is out of range (allowed: 1 to 100000 Hz)"),
         });
     }
-    if !(1..=10_000).contains(&opts.cycles) {
+    if !(1..=10_000).contains(&cycles) {
         return Err(AppError::Argument {
             arg: "--cycles",
-            message: format!("{} is out of range (allowed: 1 to 10000)", opts.cycles),
+            message: format!("{cycles} is out of range (allowed: 1 to 10000)"),
         });
     }
-    let gait = Gait::new(&cfg.robot, &cfg.gait, &cfg.start, opts.cycles).map_err(gait_err(cfg))?;
+    Ok(())
+}
+
+/// Runs the simulation; with an output folder, streams `simulation.csv` into it.
+pub fn simulate(cfg: &RobotConfig, opts: &SimOptions) -> Result<Summary, AppError> {
+    let started = Instant::now();
+    check_options(opts.rate, opts.cycles)?;
+    let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, opts.cycles).map_err(sim_err(cfg))?;
     let mut paper_params = cfg.gait.clone();
     paper_params.mode = GaitMode::Paper;
-    let paper =
-        Gait::new(&cfg.robot, &paper_params, &cfg.start, opts.cycles).map_err(gait_err(cfg))?;
-    let duration = gait.duration();
-    let n = sample_count(duration, opts.rate);
+    let paper = Gait::new(&cfg.robot, &paper_params, &cfg.start, opts.cycles).map_err(gait_err(cfg))?;
+    let n = ctrl.tick_count(opts.rate).map_err(sim_err(cfg))?;
 
-    let path = opts.out.join("simulation.csv");
-    let mut file = AtomicFile::create(&path)?;
-    let mut csv = csv::Writer::from_writer(file.writer());
+    let mut file = match &opts.out {
+        Some(dir) => Some(AtomicFile::create(&dir.join("simulation.csv"))?),
+        None => None,
+    };
+    let path = opts.out.as_ref().map(|d| d.join("simulation.csv"));
     let csv_err = |e: csv::Error| AppError::Output {
-        path: path.clone(),
+        path: path.clone().unwrap_or_default(),
         cause: std::io::Error::other(e.to_string()),
     };
-    csv.write_record(columns()).map_err(csv_err)?;
-
-    let mut summary = Summary {
-        robot: cfg.name.clone(),
-        mode: cfg.gait.mode.name(),
-        samples: n,
-        csv: path.clone(),
-        swing: Default::default(),
-        support: Default::default(),
-        slide: [0.0; 3],
-        slide_paper: [0.0; 3],
-        seconds: 0.0,
-    };
-    let mut s = GaitSample::default();
-    let mut sp = GaitSample::default();
-    let mut row: Vec<String> = Vec::with_capacity(64);
-    for k in 0..n {
-        let t = time_of(k, opts.rate, duration);
-        gait.sample(t, &mut s).map_err(gait_err(cfg))?;
-        gait.check_sample(&s).map_err(gait_err(cfg))?;
-        paper.sample(t, &mut sp).map_err(gait_err(cfg))?;
-        row.clear();
-        row.push(format!("{t:.6}"));
-        row.push((s.cycle + 1).to_string());
-        row.push((s.stage + 1).to_string());
-        row.push((s.swing_leg + 1).to_string());
-        for v in [s.body.x, s.body.y, s.body.z] {
-            row.push(format!("{v:.9}"));
-        }
-        for i in 0..3 {
-            let st = &s.legs[i];
-            let slide = slide_of(&gait, &s, i).map_err(gait_err(cfg))?;
-            summary.slide[i] = summary.slide[i].max(slide);
-            summary.slide_paper[i] =
-                summary.slide_paper[i].max(slide_of(&paper, &sp, i).map_err(gait_err(cfg))?);
-            let peaks = if st.phase == Phase::Swing {
-                &mut summary.swing[i]
-            } else {
-                &mut summary.support[i]
-            };
-            for j in 0..2 {
-                peaks[j].speed = peaks[j].speed.max(st.qd[j].abs());
-                peaks[j].acceleration = peaks[j].acceleration.max(st.qdd[j].abs());
-            }
-            row.push(st.phase.name().to_string());
-            for v in [st.q[0], st.q[1], st.qd[0], st.qd[1], st.qdd[0], st.qdd[1]] {
-                row.push(format!("{v:.9e}"));
-            }
-            for v in [
-                st.foot_world.x,
-                st.foot_world.y,
-                st.foot_world.z,
-                st.foot_body.x,
-                st.foot_body.y,
-                slide,
-            ] {
-                row.push(format!("{v:.9e}"));
-            }
-        }
-        csv.write_record(&row).map_err(csv_err)?;
+    let mut csv = file.as_mut().map(|f| csv::Writer::from_writer(f.writer()));
+    if let Some(w) = csv.as_mut() {
+        w.write_record(columns()).map_err(csv_err)?;
     }
-    csv.flush().map_err(|c| AppError::Output {
-        path: path.clone(),
-        cause: c,
-    })?;
+
+    let mut stats = Stats::default();
+    let mut slide_paper = [0.0; 3];
+    let mut data = TickData::new(&ctrl);
+    let mut tick = Tick::default();
+    let mut sp = GaitSample::default();
+    let mut row: Vec<String> = Vec::with_capacity(128);
+    for k in 0..n {
+        let t = ctrl.tick_time(k, opts.rate);
+        tripod_sim::tick(&ctrl, &mut data, t, &mut tick).map_err(sim_err(cfg))?;
+        ctrl.gait().check_sample(&tick.gait).map_err(gait_err(cfg))?;
+        stats.add(&tick);
+        let mut slides = [0.0; 3];
+        for (i, sl) in slides.iter_mut().enumerate() {
+            *sl = slide_of(ctrl.gait(), &tick.gait, i).map_err(gait_err(cfg))?;
+            stats.add_slide(i, *sl);
+        }
+        if cfg.gait.mode != GaitMode::Paper {
+            paper.sample(t, &mut sp).map_err(gait_err(cfg))?;
+            for (i, sl) in slide_paper.iter_mut().enumerate() {
+                *sl = Real::max(*sl, slide_of(&paper, &sp, i).map_err(gait_err(cfg))?);
+            }
+        }
+        if let Some(w) = csv.as_mut() {
+            push_row(&mut row, &tick, &slides);
+            w.write_record(&row).map_err(csv_err)?;
+        }
+    }
+    if cfg.gait.mode == GaitMode::Paper {
+        slide_paper = stats.slide;
+    }
+    if let Some(w) = csv.as_mut() {
+        w.flush().map_err(|c| AppError::Output { path: path.clone().unwrap_or_default(), cause: c })?;
+    }
     drop(csv);
-    file.commit()?;
-    summary.seconds = started.elapsed().as_secs_f64();
-    Ok(summary)
+    if let Some(f) = file.take() {
+        f.commit()?;
+    }
+    Ok(Summary {
+        robot: cfg.name.clone(),
+        source: cfg.source.clone(),
+        mode: cfg.gait.mode.name(),
+        model: model_name(cfg.dynamics.model),
+        reactions: reactions_name(cfg.dynamics.reactions),
+        cycles: opts.cycles,
+        rate: opts.rate,
+        samples: n,
+        csv: path,
+        stats,
+        slide_paper,
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }

@@ -1,0 +1,2 @@
+//! Placeholder: the control-tick benches (issue 6) are being written.
+fn main() {}
