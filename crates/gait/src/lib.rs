@@ -35,6 +35,7 @@
 //! (`tripod_config` is a dev-dependency only: the config crate builds on this
 //! one, not the other way round.)
 
+use tripod_geometry::Matrix2;
 pub use tripod_geometry::{Real, Vec2, Vec3};
 use tripod_kinematics::{Branch, BranchChoice, JointAngles, Robot};
 use tripod_trajectory::Lspb;
@@ -171,6 +172,10 @@ pub struct LegState {
     pub foot_world: Vec3,
     /// The foot relative to the CG in the body frame (planar), m.
     pub foot_body: Vec2,
+    /// Direction of link 1 in the body frame (unit), from the same pose.
+    pub link1: Vec2,
+    /// Direction of link 2 in the body frame (unit).
+    pub link2: Vec2,
 }
 
 /// The whole robot at one instant.
@@ -435,34 +440,41 @@ impl Gait {
                     let rel = foot - body_xy;
                     let rel_v = vel - out.body_vel;
                     let rel_a = acc - out.body_acc;
-                    let q = leg
-                        .ik_branch(rel, self.branches[i])
+                    let pose = leg
+                        .ik_pose(rel, self.branches[i])
                         .map_err(|cause| Error::Pose {
                             leg: i + 1,
                             time: t,
                             cause,
                         })?;
-                    let jac = leg.jacobian(q);
-                    let lu = jac.lu();
-                    let singular = || Error::Pose {
-                        leg: i + 1,
-                        time: t,
-                        cause: tripod_kinematics::Error::Singular {
+                    // J^-1 in closed form: det J = L1 L2 sin(theta3).
+                    let lp = leg.params();
+                    let det = lp.l1 * lp.l2 * pose.s3;
+                    if det == 0.0 {
+                        return Err(Error::Pose {
                             leg: i + 1,
-                            knee: q[1],
-                            margin: self.robot.workspace().singularity_margin,
-                        },
-                    };
-                    let qd = lu.solve(&rel_v).ok_or_else(singular)?;
+                            time: t,
+                            cause: tripod_kinematics::Error::Singular {
+                                leg: i + 1,
+                                knee: pose.q[1],
+                                margin: self.robot.workspace().singularity_margin,
+                            },
+                        });
+                    }
+                    let jac = leg.jacobian_at(&pose);
+                    let inv =
+                        Matrix2::new(jac[(1, 1)], -jac[(0, 1)], -jac[(1, 0)], jac[(0, 0)]) / det;
+                    let qd = inv * rel_v;
                     let qd = [qd.x, qd.y];
-                    let qdd = lu
-                        .solve(&(rel_a - leg.jacobian_dot(q, qd) * Vec2::new(qd[0], qd[1])))
-                        .ok_or_else(singular)?;
-                    st.q = q;
+                    let qdd =
+                        inv * (rel_a - leg.jacobian_dot_at(&pose, qd) * Vec2::new(qd[0], qd[1]));
+                    st.q = pose.q;
                     st.qd = qd;
                     st.qdd = [qdd.x, qdd.y];
                     st.foot_body = rel;
                     st.foot_world = Vec3::new(foot.x, foot.y, foot_z);
+                    st.link1 = pose.link1;
+                    st.link2 = pose.link2;
                 }
                 GaitMode::Paper => {
                     for j in 0..2 {
@@ -471,8 +483,11 @@ impl Gait {
                         st.qd[j] = p.qd;
                         st.qdd[j] = p.qdd;
                     }
-                    let rel = leg.foot(st.q);
+                    let pose = leg.pose(st.q);
+                    let rel = leg.foot_at(&pose);
                     st.foot_body = rel;
+                    st.link1 = pose.link1;
+                    st.link2 = pose.link2;
                     st.foot_world = Vec3::new(body_xy.x + rel.x, body_xy.y + rel.y, foot_z);
                 }
             }

@@ -1,7 +1,7 @@
 //! One leg: eq. (1) forward kinematics, eqs. (2)-(3) inverse kinematics.
 
 use crate::Error;
-use tripod_geometry::{Chain, Matrix2, Real, Vec2, Vec3, leg_chain, wrap_angle};
+use tripod_geometry::{Chain, Matrix2, Real, Vec2, Vec3, leg_chain};
 
 /// Joint angles of one leg, `[theta2, theta3]` (hip, knee), rad.
 pub type JointAngles = [Real; 2];
@@ -88,6 +88,34 @@ pub struct IkSolution {
     pub branch: Branch,
     /// Joint angles `[theta2, theta3]`, rad, in `(-pi, pi]`.
     pub q: JointAngles,
+}
+
+/// A leg's pose with the trigonometry every later step needs, so that the
+/// Jacobian, its derivative and the dynamics need no further `sin`/`cos`.
+///
+/// # Frames
+/// `link1` and `link2` are unit vectors in the body frame `{B}`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LegPose {
+    /// Joint angles `[theta2, theta3]`, rad, in `(-pi, pi]`.
+    pub q: JointAngles,
+    /// Direction of link 1, `(cos(theta1 + theta2), sin(theta1 + theta2))`.
+    pub link1: Vec2,
+    /// Direction of link 2, `(cos(theta1 + theta2 + theta3), sin(...))`.
+    pub link2: Vec2,
+    /// `cos theta3`.
+    pub c3: Real,
+    /// `sin theta3`.
+    pub s3: Real,
+}
+
+/// What both IK branches share.
+struct IkCommon {
+    d: Vec2,
+    dist2: Real,
+    one_plus: Real,
+    c3: Real,
+    s3: Real,
 }
 
 /// The parameters of one leg (Table 1).
@@ -237,15 +265,7 @@ impl Leg {
 
     /// Eq. (1): the foot in the body frame, `(p_x, p_y)`, m.
     pub fn foot(&self, q: JointAngles) -> Vec2 {
-        let a12 = self.p.mount + q[0];
-        let a123 = a12 + q[1];
-        let (s12, c12) = a12.sin_cos();
-        let (s123, c123) = a123.sin_cos();
-        self.body_p_hip
-            + Vec2::new(
-                self.p.l1 * c12 + self.p.l2 * c123,
-                self.p.l1 * s12 + self.p.l2 * s123,
-            )
+        self.foot_at(&self.pose(q))
     }
 
     /// Eq. (1) in space: the foot in the body frame with `p_z = -h`, m.
@@ -256,34 +276,12 @@ impl Leg {
 
     /// The planar Jacobian `d foot / d q` (m/rad), columns `[hip, knee]`.
     pub fn jacobian(&self, q: JointAngles) -> Matrix2 {
-        let a12 = self.p.mount + q[0];
-        let a123 = a12 + q[1];
-        let (s12, c12) = a12.sin_cos();
-        let (s123, c123) = a123.sin_cos();
-        let (l1, l2) = (self.p.l1, self.p.l2);
-        Matrix2::new(
-            -l1 * s12 - l2 * s123,
-            -l2 * s123,
-            l1 * c12 + l2 * c123,
-            l2 * c123,
-        )
+        self.jacobian_at(&self.pose(q))
     }
 
     /// The time derivative of [`Leg::jacobian`] at joint speeds `qd` (m/s per rad).
     pub fn jacobian_dot(&self, q: JointAngles, qd: [Real; 2]) -> Matrix2 {
-        let a12 = self.p.mount + q[0];
-        let a123 = a12 + q[1];
-        let (s12, c12) = a12.sin_cos();
-        let (s123, c123) = a123.sin_cos();
-        let (l1, l2) = (self.p.l1, self.p.l2);
-        let w12 = qd[0];
-        let w123 = qd[0] + qd[1];
-        Matrix2::new(
-            -l1 * c12 * w12 - l2 * c123 * w123,
-            -l2 * c123 * w123,
-            -l1 * s12 * w12 - l2 * s123 * w123,
-            -l2 * s123 * w123,
-        )
+        self.jacobian_dot_at(&self.pose(q), qd)
     }
 
     /// Eqs. (2)-(3): both IK solutions for a foot at `body_p_foot` (m, body
@@ -293,20 +291,26 @@ impl Leg {
     /// Fails with [`Error::Unreachable`] when the hip-to-foot distance is
     /// outside the reach annulus, and [`Error::NotFinite`] for a NaN target.
     pub fn ik(&self, body_p_foot: Vec2) -> Result<[IkSolution; 2], Error> {
-        let (c3, s3, base) = self.ik_common(body_p_foot)?;
+        let c = self.ik_common(body_p_foot)?;
         Ok(Branch::BOTH.map(|branch| IkSolution {
             branch,
-            q: self.ik_finish(c3, branch.sign() * s3, base),
+            q: self.ik_finish(&c, branch).q,
         }))
     }
 
     /// The IK solution on one branch (see [`Leg::ik`]).
     pub fn ik_branch(&self, body_p_foot: Vec2, branch: Branch) -> Result<JointAngles, Error> {
-        let (c3, s3, base) = self.ik_common(body_p_foot)?;
-        Ok(self.ik_finish(c3, branch.sign() * s3, base))
+        Ok(self.ik_pose(body_p_foot, branch)?.q)
     }
 
-    fn ik_common(&self, body_p_foot: Vec2) -> Result<(Real, Real, Real), Error> {
+    /// The IK solution on one branch with its link directions (see
+    /// [`Leg::ik`]): one square root and two `atan2`, no `sin` or `cos`.
+    pub fn ik_pose(&self, body_p_foot: Vec2, branch: Branch) -> Result<LegPose, Error> {
+        let c = self.ik_common(body_p_foot)?;
+        Ok(self.ik_finish(&c, branch))
+    }
+
+    fn ik_common(&self, body_p_foot: Vec2) -> Result<IkCommon, Error> {
         if !(body_p_foot.x.is_finite() && body_p_foot.y.is_finite()) {
             return Err(Error::NotFinite {
                 leg: self.p.id,
@@ -319,35 +323,113 @@ impl Leg {
         let (min, max) = self.reach();
         // Round-off on the annulus' edge is not a miss.
         let tol = 1e-12 * max;
-        let dist = dist2.sqrt();
-        if dist > max + tol || dist < min - tol {
+        let inner = (min - tol).max(0.0);
+        if dist2 > (max + tol) * (max + tol) || dist2 < inner * inner {
             return Err(Error::Unreachable {
                 leg: self.p.id,
-                distance: dist,
+                distance: dist2.sqrt(),
                 min,
                 max,
             });
         }
         // Eq. (2), c3 = (|d|^2 - L1^2 - L2^2) / (2 L1 L2), evaluated through
-        // its factored complements so that neither edge of the annulus
-        // cancels digits:
-        //   1 - c3 = (L1 + L2 - d)(L1 + L2 + d) / (2 L1 L2)
-        //   1 + c3 = (d - |L1 - L2|)(d + |L1 - L2|) / (2 L1 L2)
+        // its complements so that neither edge of the annulus cancels digits:
+        //   1 - c3 = ((L1 + L2)^2 - |d|^2) / (2 L1 L2)
+        //   1 + c3 = (|d|^2 - (L1 - L2)^2) / (2 L1 L2)
         let two_l1l2 = 2.0 * l1 * l2;
-        let one_minus = ((max - dist) * (max + dist) / two_l1l2).clamp(0.0, 2.0);
-        let one_plus = ((dist - min) * (dist + min) / two_l1l2).clamp(0.0, 2.0);
-        let c3 = (0.5 * (one_plus - one_minus)).clamp(-1.0, 1.0);
-        let s3 = (one_minus * one_plus).sqrt();
-        Ok((c3, s3, d.y.atan2(d.x)))
+        let one_minus = ((max * max - dist2) / two_l1l2).clamp(0.0, 2.0);
+        let one_plus = ((dist2 - min * min) / two_l1l2).clamp(0.0, 2.0);
+        Ok(IkCommon {
+            d,
+            dist2,
+            one_plus,
+            c3: (0.5 * (one_plus - one_minus)).clamp(-1.0, 1.0),
+            s3: (one_minus * one_plus).sqrt(),
+        })
     }
 
-    fn ik_finish(&self, c3: Real, s3: Real, base: Real) -> JointAngles {
+    fn ik_finish(&self, c: &IkCommon, branch: Branch) -> LegPose {
         let (l1, l2) = (self.p.l1, self.p.l2);
-        let q3 = s3.atan2(c3);
-        // Eq. (3): phi is the direction of hip-to-foot with theta2 = 0, i.e.
-        // theta1 + atan2(L2 s3, L1 + L2 c3).
-        let q2 = base - self.p.mount - (l2 * s3).atan2(l1 + l2 * c3);
-        [wrap_angle(q2), wrap_angle(q3)]
+        let s3 = branch.sign() * c.s3;
+        // Eq. (3): the hip-to-foot vector is d = R(theta1 + theta2) [a, b]
+        // with a = L1 + L2 c3 (written (L1 - L2) + L2 (1 + c3) to keep its
+        // digits near the folded edge), b = L2 s3, and |(a, b)| = |d|. So
+        // link 1 points along R(-beta) d / |d| with (cos beta, sin beta) =
+        // (a, b) / |d|: no angle is needed to find it.
+        let a = (l1 - l2) + l2 * c.one_plus;
+        let b = l2 * s3;
+        let link1 = if c.dist2 > 0.0 {
+            Vec2::new(a * c.d.x + b * c.d.y, a * c.d.y - b * c.d.x) / c.dist2
+        } else {
+            // Foot on the hip (only when L1 = L2): any hip angle; take 0.
+            self.mount_dir()
+        };
+        let link2 = Vec2::new(c.c3 * link1.x - s3 * link1.y, s3 * link1.x + c.c3 * link1.y);
+        // theta2: the angle from the mounting direction to link 1.
+        let m = self.mount_dir();
+        let q2 = (m.x * link1.y - m.y * link1.x).atan2(m.dot(&link1));
+        // atan2 gives [-pi, pi]; -pi (from a -0.0) is pi in (-pi, pi].
+        let half_open = |a: Real| {
+            if a <= -std::f64::consts::PI {
+                std::f64::consts::PI
+            } else {
+                a
+            }
+        };
+        LegPose {
+            q: [half_open(q2), half_open(s3.atan2(c.c3))],
+            link1,
+            link2,
+            c3: c.c3,
+            s3,
+        }
+    }
+
+    /// The pose at joint angles `q` (two `sin_cos`).
+    pub fn pose(&self, q: JointAngles) -> LegPose {
+        let a12 = self.p.mount + q[0];
+        let (s12, c12) = a12.sin_cos();
+        let (s3, c3) = q[1].sin_cos();
+        let link1 = Vec2::new(c12, s12);
+        let link2 = Vec2::new(c3 * c12 - s3 * s12, s3 * c12 + c3 * s12);
+        LegPose {
+            q,
+            link1,
+            link2,
+            c3,
+            s3,
+        }
+    }
+
+    /// Eq. (1) at a pose: the foot in the body frame, m.
+    pub fn foot_at(&self, p: &LegPose) -> Vec2 {
+        self.body_p_hip + p.link1 * self.p.l1 + p.link2 * self.p.l2
+    }
+
+    /// [`Leg::jacobian`] at a pose.
+    pub fn jacobian_at(&self, p: &LegPose) -> Matrix2 {
+        let (l1, l2) = (self.p.l1, self.p.l2);
+        let (e1, e2) = (p.link1, p.link2);
+        Matrix2::new(
+            -l1 * e1.y - l2 * e2.y,
+            -l2 * e2.y,
+            l1 * e1.x + l2 * e2.x,
+            l2 * e2.x,
+        )
+    }
+
+    /// [`Leg::jacobian_dot`] at a pose.
+    pub fn jacobian_dot_at(&self, p: &LegPose, qd: [Real; 2]) -> Matrix2 {
+        let (l1, l2) = (self.p.l1, self.p.l2);
+        let (e1, e2) = (p.link1, p.link2);
+        let w12 = qd[0];
+        let w123 = qd[0] + qd[1];
+        Matrix2::new(
+            -l1 * e1.x * w12 - l2 * e2.x * w123,
+            -l2 * e2.x * w123,
+            -l1 * e1.y * w12 - l2 * e2.y * w123,
+            -l2 * e2.y * w123,
+        )
     }
 
     /// Checks `q` against the joint limits.

@@ -191,6 +191,21 @@ fn paper_rates_match_finite_differences() {
 }
 
 #[test]
+fn link_directions_in_a_sample_match_its_joint_angles() {
+    let cfg = paper_robot();
+    for mode in [GaitMode::FixedFeet, GaitMode::Paper] {
+        let g = gait(&cfg, mode, 1);
+        for k in 0..60 {
+            let s = sample(&g, k as Real * 0.1 + 0.013);
+            for (i, st) in s.legs.iter().enumerate() {
+                let p = cfg.robot.legs()[i].pose(st.q);
+                assert!((p.link1 - st.link1).norm() < 1e-12 && (p.link2 - st.link2).norm() < 1e-12, "{mode:?}");
+            }
+        }
+    }
+}
+
+#[test]
 fn whole_motion_check_passes_for_the_paper_robot_in_both_modes() {
     let cfg = paper_robot();
     for mode in [GaitMode::FixedFeet, GaitMode::Paper] {

@@ -34,22 +34,29 @@ fn reflect(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
 }
 
 proptest! {
+    /// The algebraic link directions of `ik_pose` equal the trigonometric ones
+    /// of `pose(q)`, and the Jacobians at a pose equal those at angles.
+    #[test]
+    fn ik_pose_directions_match_the_trigonometric_pose((leg, target, _rho) in leg_and_target()) {
+        for b in Branch::BOTH {
+            let p = leg.ik_pose(target, b).unwrap();
+            let t = leg.pose(p.q);
+            prop_assert!((p.link1 - t.link1).norm() < 1e-12, "{:?} vs {:?}", p.link1, t.link1);
+            prop_assert!((p.link2 - t.link2).norm() < 1e-12);
+            prop_assert!((p.c3 - t.c3).abs() < 1e-12 && (p.s3 - t.s3).abs() < 1e-12);
+            prop_assert!((leg.foot_at(&p) - target).norm() < 1e-12);
+            prop_assert!((leg.jacobian_at(&p) - leg.jacobian(p.q)).norm() < 1e-12);
+            let qd = [0.7, -1.3];
+            prop_assert!((leg.jacobian_dot_at(&p, qd) - leg.jacobian_dot(p.q, qd)).norm() < 1e-12);
+        }
+    }
+
     /// Eqs. (2)-(3) then eq. (1): both branches land on the target, over the
     /// whole reach annulus, edges included, to 1e-12 m (positions are below
     /// 1 m, so this is a few thousand ulps of slack: the algebra is exact).
-    ///
-    /// Within 1e-3 (L1 + L2) of the hip (only reachable when L1 is close to
-    /// L2) the bound is relaxed to the accuracy eq. (2) has today, `8 eps
-    /// (L1^2 + L2^2) / d`: see the failing regression test
-    /// `ik_keeps_precision_near_the_inner_edge_with_equal_links`.
     #[test]
     fn fk_after_ik_returns_the_target_on_both_branches((leg, target, rho) in leg_and_target()) {
-        let (l1, l2) = (leg.params().l1, leg.params().l2);
-        let tol = if rho > 0.0 && rho < 1e-3 * (l1 + l2) {
-            1e-12 + 8.0 * Real::EPSILON * (l1 * l1 + l2 * l2) / rho
-        } else {
-            1e-12
-        };
+        let tol = 1e-12;
         let sols = leg.ik(target).unwrap();
         prop_assert_eq!(sols[0].branch, Branch::Positive);
         prop_assert_eq!(sols[1].branch, Branch::Negative);
