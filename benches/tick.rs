@@ -1,2 +1,177 @@
-//! Placeholder: the control-tick benches (issue 6) are being written.
-fn main() {}
+//! On-line feasibility: the control tick and its parts, timed with criterion.
+//!
+//! `cargo bench -p tripod --bench tick` (release). One group per question:
+//!
+//! - `leg`: one leg's FK, IK (both branches) and torque decomposition;
+//! - `tick`: one whole-robot tick (gait sample, IK, torques with foot
+//!   reactions for three legs), `fixed-feet` mode, `min-norm` and `min-torque`;
+//! - `cycle`: one whole 6 s cycle at 1 kHz (6001 ticks) into a preallocated buffer;
+//! - `closed-form vs rnea`: the same leg's torques by the closed form and by
+//!   the generic recursive Newton-Euler pass;
+//! - `floor`: the transcendental calls one tick cannot avoid, timed alone.
+//!
+//! Inputs are seeded: a fixed list of times spread over the cycle, visited in
+//! turn, so that every branch of the gait is exercised.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use tripod_config::{RobotConfig, paper_robot};
+use tripod_dynamics::{
+    BaseMotion, FootReactions, JointState, Model, RneaData, RneaEnv, RneaModel, TipLoad, rnea,
+};
+use tripod_geometry::{Real, Vec2, Vec3};
+use tripod_sim::{Controller, Tick, TickData, run, tick};
+
+/// 64 times spread over the cycle by a fixed low-discrepancy sequence.
+fn times(duration: Real) -> Vec<Real> {
+    (0..64).map(|k| ((k as Real * 0.618_033_988_749_895) % 1.0) * duration).collect()
+}
+
+fn controller(cfg: &RobotConfig, reactions: FootReactions) -> Controller {
+    let mut d = cfg.dynamics.clone();
+    d.reactions = reactions;
+    Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &d, 1).expect("paper robot")
+}
+
+/// Joint states of leg 1 over the cycle, from the gait.
+fn leg1_states(ctrl: &Controller) -> Vec<JointState> {
+    let mut data = TickData::new(ctrl);
+    let mut out = Tick::default();
+    times(6.0)
+        .into_iter()
+        .map(|t| {
+            tick(ctrl, &mut data, t, &mut out).unwrap();
+            let s = out.gait.legs[0];
+            JointState { q: s.q, qd: s.qd, qdd: s.qdd }
+        })
+        .collect()
+}
+
+fn bench_leg(c: &mut Criterion) {
+    let cfg = paper_robot();
+    let ctrl = controller(&cfg, FootReactions::MinNorm);
+    let leg = &cfg.robot.legs()[0];
+    let states = leg1_states(&ctrl);
+    let feet: Vec<Vec2> = states.iter().map(|s| leg.foot(s.q)).collect();
+    let dynamics = &ctrl.dynamics().legs()[0];
+    let g = cfg.dynamics.gravity;
+    let mut grp = c.benchmark_group("leg");
+    let mut k = 0;
+    grp.bench_function("fk", |b| {
+        b.iter(|| {
+            k = (k + 1) % states.len();
+            black_box(leg.foot(black_box(states[k].q)))
+        })
+    });
+    grp.bench_function("ik both branches", |b| {
+        b.iter(|| {
+            k = (k + 1) % feet.len();
+            black_box(leg.ik(black_box(feet[k])).unwrap())
+        })
+    });
+    grp.bench_function("torque decomposition", |b| {
+        b.iter(|| {
+            k = (k + 1) % states.len();
+            black_box(dynamics.torques(Model::RigidBody, black_box(&states[k]), Vec2::zeros(), g, Vec2::new(0.1, 0.3)))
+        })
+    });
+    grp.finish();
+}
+
+fn bench_tick(c: &mut Criterion) {
+    let cfg = paper_robot();
+    let ts = times(6.0);
+    let mut grp = c.benchmark_group("tick");
+    for (name, rule) in [("fixed-feet min-norm", FootReactions::MinNorm), ("fixed-feet min-torque", FootReactions::MinTorque)] {
+        let ctrl = controller(&cfg, rule);
+        let mut data = TickData::new(&ctrl);
+        let mut out = Tick::default();
+        let mut k = 0;
+        grp.bench_function(name, |b| {
+            b.iter(|| {
+                k = (k + 1) % ts.len();
+                tick(&ctrl, &mut data, black_box(ts[k]), &mut out).unwrap();
+                black_box(&out);
+            })
+        });
+    }
+    grp.finish();
+}
+
+fn bench_cycle(c: &mut Criterion) {
+    let cfg = paper_robot();
+    let ctrl = controller(&cfg, FootReactions::MinNorm);
+    let mut data = TickData::new(&ctrl);
+    let n = ctrl.tick_count(1000.0).unwrap();
+    let mut buf = vec![Tick::default(); n];
+    let mut grp = c.benchmark_group("cycle");
+    grp.sample_size(30);
+    grp.bench_function("6 s at 1 kHz (6001 ticks)", |b| {
+        b.iter(|| black_box(run(&ctrl, &mut data, black_box(1000.0), &mut buf).unwrap()))
+    });
+    grp.finish();
+}
+
+fn bench_rnea(c: &mut Criterion) {
+    let cfg = paper_robot();
+    let ctrl = controller(&cfg, FootReactions::MinNorm);
+    let states = leg1_states(&ctrl);
+    let leg = &cfg.robot.legs()[0];
+    let dynamics = &ctrl.dynamics().legs()[0];
+    let g = cfg.dynamics.gravity;
+    let model = RneaModel::leg(leg, &cfg.dynamics.links[0]).unwrap();
+    let mut data = RneaData::new(&model);
+    let env = RneaEnv {
+        base: BaseMotion::default(),
+        gravity: Vec3::new(g.x, g.y, 0.0),
+        tip: TipLoad::default(),
+    };
+    let mut grp = c.benchmark_group("closed-form vs rnea");
+    let mut k = 0;
+    grp.bench_function("closed form", |b| {
+        b.iter(|| {
+            k = (k + 1) % states.len();
+            black_box(dynamics.torques(Model::RigidBody, black_box(&states[k]), Vec2::zeros(), g, Vec2::zeros()))
+        })
+    });
+    grp.bench_function("generic rnea", |b| {
+        b.iter(|| {
+            k = (k + 1) % states.len();
+            let s = black_box(&states[k]);
+            let tau = rnea(&model, &mut data, &s.q, &s.qd, &s.qdd, &env).unwrap();
+            black_box(tau[0] + tau[1])
+        })
+    });
+    grp.finish();
+}
+
+/// The transcendental calls a fixed-feet tick cannot avoid: per leg, the
+/// hip-to-foot distance and the knee's sine (two square roots) and the two
+/// joint angles it must output (two atan2); everything else (link directions,
+/// Jacobians, torques, foot forces) is algebra on those.
+fn bench_floor(c: &mut Criterion) {
+    let cfg = paper_robot();
+    let ctrl = controller(&cfg, FootReactions::MinNorm);
+    let states = leg1_states(&ctrl);
+    let inputs: Vec<[Real; 6]> = states
+        .iter()
+        .map(|s| [s.q[0].cos() * 0.07, s.q[0].sin() * 0.07, s.q[1].cos(), s.q[1].sin(), 0.03 + s.q[0].abs() * 1e-3, 0.5 + s.q[1].abs()])
+        .collect();
+    let mut grp = c.benchmark_group("floor");
+    let mut k = 0;
+    grp.bench_function("3 legs x (2 sqrt + 2 atan2)", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for _leg in 0..3 {
+                k = (k + 1) % inputs.len();
+                let x = black_box(inputs[k]);
+                acc += (x[0] * x[0] + x[1] * x[1]).sqrt() + (x[4] * x[5]).sqrt() + x[3].atan2(x[2]) + x[1].atan2(x[0]);
+            }
+            black_box(acc)
+        })
+    });
+    grp.finish();
+}
+
+criterion_group!(benches, bench_leg, bench_tick, bench_cycle, bench_rnea, bench_floor);
+criterion_main!(benches);
