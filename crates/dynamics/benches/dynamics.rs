@@ -1,0 +1,182 @@
+//! Benchmarks of tripod-dynamics: one whole-robot tick, and one leg's
+//! closed-form torques against the generic Newton-Euler pass.
+//!
+//! `cargo bench -p tripod-dynamics`
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use tripod_dynamics::{
+    BaseMotion, DynamicsData, DynamicsModel, DynamicsParams, FootReactions, JointState,
+    LinkInertia, Model, ReactionSolver, RneaData, RneaEnv, RneaModel, RobotState, TickOutput,
+    TipLoad, TrunkInertia, Vec2, Vec3, rnea, tick,
+};
+use tripod_kinematics::{JointLimit, Leg, LegParams};
+
+fn legs() -> [Leg; 3] {
+    let mounts = [30.0f64, 150.0, 270.0];
+    std::array::from_fn(|i| {
+        Leg::new(LegParams {
+            id: i + 1,
+            mount: mounts[i].to_radians(),
+            hip_offset: 0.12 / (2.0 * 3f64.sqrt()),
+            l1: 0.04,
+            l2: 0.06,
+            height: 0.05,
+            limits: [JointLimit::symmetric(3.0); 2],
+        })
+        .unwrap()
+    })
+}
+
+fn links() -> [LinkInertia; 2] {
+    [
+        LinkInertia::uniform_rod(0.002, 0.04),
+        LinkInertia::uniform_rod(0.012, 0.06),
+    ]
+}
+
+fn params(model: Model, reactions: FootReactions) -> DynamicsParams {
+    DynamicsParams {
+        model,
+        reactions,
+        gravity: Vec2::new(0.0, -9.81),
+        trunk: TrunkInertia {
+            mass: 0.1,
+            inertia: 1e-4,
+        },
+        links: [links(); 3],
+    }
+}
+
+fn state(support: [bool; 3]) -> RobotState {
+    RobotState {
+        joints: [
+            JointState {
+                q: [0.3, 0.5],
+                qd: [0.1, -0.2],
+                qdd: [0.3, 0.1],
+            },
+            JointState {
+                q: [-0.2, 0.6],
+                qd: [0.0, 0.1],
+                qdd: [-0.2, 0.0],
+            },
+            JointState {
+                q: [0.1, -0.7],
+                qd: [0.05, 0.0],
+                qdd: [0.0, 0.4],
+            },
+        ],
+        body_acceleration: Vec2::new(0.0, 0.2),
+        support,
+    }
+}
+
+fn bench_tick(c: &mut Criterion) {
+    let mut g = c.benchmark_group("tick for three legs");
+    let two = [false, true, true];
+    let cases = [
+        (
+            "rigid body, min torque, two feet",
+            Model::RigidBody,
+            FootReactions::MinTorque,
+            two,
+            ReactionSolver::ClosedForm,
+        ),
+        (
+            "rigid body, min norm, two feet",
+            Model::RigidBody,
+            FootReactions::MinNorm,
+            two,
+            ReactionSolver::ClosedForm,
+        ),
+        (
+            "paper, min torque, two feet",
+            Model::Paper,
+            FootReactions::MinTorque,
+            two,
+            ReactionSolver::ClosedForm,
+        ),
+        (
+            "rigid body, min torque, three feet",
+            Model::RigidBody,
+            FootReactions::MinTorque,
+            [true; 3],
+            ReactionSolver::ClosedForm,
+        ),
+        (
+            "rigid body, no reactions",
+            Model::RigidBody,
+            FootReactions::None,
+            two,
+            ReactionSolver::ClosedForm,
+        ),
+        (
+            "rigid body, min torque, two feet, faer",
+            Model::RigidBody,
+            FootReactions::MinTorque,
+            two,
+            ReactionSolver::Faer,
+        ),
+        (
+            "rigid body, min torque, three feet, faer",
+            Model::RigidBody,
+            FootReactions::MinTorque,
+            [true; 3],
+            ReactionSolver::Faer,
+        ),
+    ];
+    for (name, model, reactions, support, solver) in cases {
+        let m = DynamicsModel::new(&legs(), &params(model, reactions))
+            .unwrap()
+            .with_reaction_solver(solver);
+        let mut data = DynamicsData::new(&m);
+        let mut out = TickOutput::default();
+        let s = state(support);
+        g.bench_function(name, |b| {
+            b.iter(|| tick(&m, &mut data, black_box(&s), &mut out).unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn bench_leg(c: &mut Criterion) {
+    let mut g = c.benchmark_group("one leg: closed form vs rnea");
+    let leg = &legs()[0];
+    let d = tripod_dynamics::LegDynamics::new(leg, links()).unwrap();
+    let s = state([true; 3]).joints[0];
+    let (ab, grav, foot) = (
+        Vec2::new(0.1, 0.2),
+        Vec2::new(0.0, -9.81),
+        Vec2::new(0.05, 0.1),
+    );
+    g.bench_function("closed form, rigid body", |b| {
+        b.iter(|| d.torques(Model::RigidBody, black_box(&s), ab, grav, foot))
+    });
+    g.bench_function("closed form, paper", |b| {
+        b.iter(|| d.torques(Model::Paper, black_box(&s), ab, grav, foot))
+    });
+    let model = RneaModel::leg(leg, &links()).unwrap();
+    let mut data = RneaData::new(&model);
+    let env = RneaEnv {
+        base: BaseMotion {
+            linear_acceleration: Vec3::new(ab.x, ab.y, 0.0),
+            ..Default::default()
+        },
+        gravity: Vec3::new(grav.x, grav.y, 0.0),
+        tip: TipLoad {
+            force: Vec3::new(foot.x, foot.y, 0.0),
+            moment: Vec3::zeros(),
+        },
+    };
+    g.bench_function("rnea over the d-h chain", |b| {
+        b.iter(|| {
+            let s = black_box(&s);
+            rnea(&model, &mut data, &s.q, &s.qd, &s.qdd, &env).unwrap()[0]
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_tick, bench_leg);
+criterion_main!(benches);

@@ -1,0 +1,449 @@
+//! Closed-form dynamics of one leg: the paper's eqs. (6)-(7) and the
+//! rigid-body Lagrange-Euler model.
+
+use crate::{Error, LinkInertia, Model, Real, Vec2, Wrench, check_link};
+use tripod_geometry::Matrix2;
+use tripod_kinematics::Leg;
+
+/// The motion of one leg's joints at one instant.
+///
+/// Index 0 is the hip (`theta2`, the paper's joint 1), index 1 the knee
+/// (`theta3`, joint 2).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JointState {
+    /// Joint angles, rad.
+    pub q: [Real; 2],
+    /// Joint speeds, rad/s.
+    pub qd: [Real; 2],
+    /// Joint accelerations, rad/s^2.
+    pub qdd: [Real; 2],
+}
+
+/// One leg's joint torques split into their parts, N m, `[hip, knee]`.
+///
+/// `total` is the sum of the other five: the torque each motor applies
+/// (positive about `+z`, out of the wall).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TorqueParts {
+    /// Inertial part `M(q) q''` (the paper's "M comp"), N m.
+    pub inertial: [Real; 2],
+    /// Coriolis and centrifugal part `H(q, q')` ("H comp"), N m.
+    pub coriolis: [Real; 2],
+    /// Gravity part `G(q)` ("G comp"), N m.
+    pub gravity: [Real; 2],
+    /// Part due to the trunk's acceleration `B(q) a_b` (the paper's `y_c''`
+    /// terms), N m.
+    pub body: [Real; 2],
+    /// Part due to the wall's force `F` on the foot, `-J^T F` (the paper's
+    /// `M_F`); zero for a swing leg, N m.
+    pub foot: [Real; 2],
+    /// The motor torque, the sum of the five parts, N m.
+    pub total: [Real; 2],
+}
+
+impl TorqueParts {
+    /// The sum of the five parts, N m (equal to `total` as this crate fills it).
+    pub fn sum(&self) -> [Real; 2] {
+        std::array::from_fn(|j| {
+            self.inertial[j] + self.coriolis[j] + self.gravity[j] + self.body[j] + self.foot[j]
+        })
+    }
+
+    /// Sets `total` to the sum of the parts.
+    pub(crate) fn close(&mut self) {
+        self.total = self.sum();
+    }
+
+    /// Whether every part is finite.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.inertial,
+            self.coriolis,
+            self.gravity,
+            self.body,
+            self.foot,
+            self.total,
+        ]
+        .iter()
+        .flatten()
+        .all(|x| x.is_finite())
+    }
+}
+
+/// `(-v.y, v.x)`: `v` turned by +90 deg.
+#[inline]
+pub(crate) fn perp(v: Vec2) -> Vec2 {
+    Vec2::new(-v.y, v.x)
+}
+
+/// The planar cross product `a x b` (its z component), `a.x b.y - a.y b.x`.
+#[inline]
+pub(crate) fn cross(a: Vec2, b: Vec2) -> Real {
+    a.x * b.y - a.y * b.x
+}
+
+/// The geometry of one leg at one pose, all in `{B}` axes.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Pose {
+    /// cos, sin of the knee angle `theta3`.
+    pub c3: Real,
+    pub s3: Real,
+    /// Unit vectors along link 1 and link 2.
+    pub e1: Vec2,
+    pub e2: Vec2,
+    /// Hip to knee, m.
+    pub l: Vec2,
+    /// Hip to link 1's centre of mass, m.
+    pub r1: Vec2,
+    /// Knee to link 2's centre of mass, m.
+    pub r2: Vec2,
+    /// Knee to foot, m.
+    pub k2f: Vec2,
+}
+
+/// One leg's closed-form dynamics: the leg's geometry (from the kinematics)
+/// and its two links' mass properties.
+///
+/// # Frames
+/// Positions, forces and moments are in the body frame `{B}` (origin at the
+/// trunk's centroid, axes parallel to the wall's); moments are about `+z`.
+///
+/// # Model
+/// With `q = [theta2, theta3]`, the link angles `phi1 = theta1 + theta2` and
+/// `phi2 = phi1 + theta3` (`theta1` the mounting angle), link `k`'s centre of
+/// mass `p_k(q)` and its Jacobian `J_k = d p_k / d q`, the rigid-body model is
+/// `tau = M q'' + H + G + B a_b - J^T F` with
+/// `M = sum_k m_k J_k^T J_k + I_k j_k j_k^T` (`j_1 = [1, 0]`, `j_2 = [1, 1]`),
+/// `H` from the Christoffel symbols of `M`, `G = -sum_k m_k J_k^T g`,
+/// `B = sum_k m_k J_k^T` and `J` the foot's Jacobian; see `docs/dynamics.md`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegDynamics {
+    id: usize,
+    hip: Vec2,
+    cos_m: Real,
+    sin_m: Real,
+    l1: Real,
+    l2: Real,
+    links: [LinkInertia; 2],
+    /// `M22 = I2 + m2 |c2|^2`.
+    m22: Real,
+    /// The constant part of `M11`: `I1 + m1 |c1|^2 + I2 + m2 (L1^2 + |c2|^2)`.
+    m11_0: Real,
+    /// `m2 L1 c2x`, `m2 L1 c2y`.
+    m2l1c2: Vec2,
+}
+
+impl LegDynamics {
+    /// One leg's dynamics from its kinematics and its links' mass properties
+    /// (`links[0]` hip to knee, `links[1]` knee to foot).
+    ///
+    /// Fails with [`Error::LinkParameter`] unless each link has a finite,
+    /// positive mass, a finite centre of mass, a finite, non-negative inertia
+    /// and a positive inertia about its joint (these make `M` positive
+    /// definite).
+    pub fn new(leg: &Leg, links: [LinkInertia; 2]) -> Result<Self, Error> {
+        let id = leg.id();
+        check_link(id, 1, &links[0])?;
+        check_link(id, 2, &links[1])?;
+        let p = leg.params();
+        let [a, b] = links;
+        let m22 = b.inertia_about_joint();
+        Ok(Self {
+            id,
+            hip: leg.hip(),
+            cos_m: p.mount.cos(),
+            sin_m: p.mount.sin(),
+            l1: p.l1,
+            l2: p.l2,
+            links,
+            m22,
+            m11_0: a.inertia_about_joint() + m22 + b.mass * p.l1 * p.l1,
+            m2l1c2: b.com * (b.mass * p.l1),
+        })
+    }
+
+    /// The leg's number, 1-based.
+    pub fn id(&self) -> usize {
+        self.id
+    }
+
+    /// The links' mass properties, `[link 1, link 2]`.
+    pub fn links(&self) -> &[LinkInertia; 2] {
+        &self.links
+    }
+
+    /// The hip in `{B}`, m.
+    pub fn hip(&self) -> Vec2 {
+        self.hip
+    }
+
+    /// Link lengths `[L1, L2]`, m.
+    pub fn lengths(&self) -> [Real; 2] {
+        [self.l1, self.l2]
+    }
+
+    /// The mass of both links, kg.
+    pub fn mass(&self) -> Real {
+        self.links[0].mass + self.links[1].mass
+    }
+
+    pub(crate) fn pose(&self, q: [Real; 2]) -> Pose {
+        let (s2, c2) = q[0].sin_cos();
+        let (s3, c3) = q[1].sin_cos();
+        // phi1 = mount + q0, phi2 = phi1 + q1, by angle addition.
+        let e1 = Vec2::new(
+            self.cos_m * c2 - self.sin_m * s2,
+            self.sin_m * c2 + self.cos_m * s2,
+        );
+        let e2 = Vec2::new(e1.x * c3 - e1.y * s3, e1.y * c3 + e1.x * s3);
+        let [a, b] = &self.links;
+        Pose {
+            c3,
+            s3,
+            e1,
+            e2,
+            l: e1 * self.l1,
+            r1: e1 * a.com.x + perp(e1) * a.com.y,
+            r2: e2 * b.com.x + perp(e2) * b.com.y,
+            k2f: e2 * self.l2,
+        }
+    }
+
+    /// The joint-space mass matrix `M(q)` (kg m^2), symmetric positive definite.
+    pub fn mass_matrix(&self, q: [Real; 2]) -> Matrix2 {
+        let p = self.pose(q);
+        self.mass_matrix_at(&p)
+    }
+
+    fn mass_matrix_at(&self, p: &Pose) -> Matrix2 {
+        // m2 (l . r2) = m2 L1 (c2x c3 - c2y s3)
+        let beta = self.m2l1c2.x * p.c3 - self.m2l1c2.y * p.s3;
+        let m12 = self.m22 + beta;
+        Matrix2::new(self.m11_0 + 2.0 * beta, m12, m12, self.m22)
+    }
+
+    /// `h = -d(m2 l . r2)/d theta3 = m2 L1 (c2x s3 + c2y c3)`, kg m^2.
+    fn h_coeff(&self, p: &Pose) -> Real {
+        self.m2l1c2.x * p.s3 + self.m2l1c2.y * p.c3
+    }
+
+    /// The Coriolis and centrifugal torques `H(q, q')`, N m:
+    /// `[-h q2' (2 q1' + q2'), h q1'^2]` with `h = m2 L1 (c2x s3 + c2y c3)`.
+    pub fn coriolis(&self, q: [Real; 2], qd: [Real; 2]) -> [Real; 2] {
+        self.coriolis_at(&self.pose(q), qd)
+    }
+
+    fn coriolis_at(&self, p: &Pose, qd: [Real; 2]) -> [Real; 2] {
+        let h = self.h_coeff(p);
+        [-h * qd[1] * (2.0 * qd[0] + qd[1]), h * qd[0] * qd[0]]
+    }
+
+    /// The gravity torques `G(q) = -sum_k m_k J_k^T g` for gravity `g`
+    /// (m/s^2, `{W}`), N m.
+    pub fn gravity(&self, q: [Real; 2], g: Vec2) -> [Real; 2] {
+        let c = self.coupling_at(&self.pose(q));
+        let t = c.transpose() * g;
+        [-t.x, -t.y]
+    }
+
+    /// The body-acceleration coupling `B(q) = sum_k m_k J_k^T` (kg m): the
+    /// torque due to the trunk's acceleration `a_b` is `B a_b`.
+    pub fn body_coupling(&self, q: [Real; 2]) -> Matrix2 {
+        self.coupling_at(&self.pose(q)).transpose()
+    }
+
+    /// `sum_k m_k J_k` (2 x 2, columns per joint), kg m.
+    fn coupling_at(&self, p: &Pose) -> Matrix2 {
+        let (m1, m2) = (self.links[0].mass, self.links[1].mass);
+        let c1 = perp(p.r1 * m1 + (p.l + p.r2) * m2);
+        let c2 = perp(p.r2 * m2);
+        Matrix2::from_columns(&[c1, c2])
+    }
+
+    /// The foot in `{B}`, m (eq. 1).
+    pub fn foot(&self, q: [Real; 2]) -> Vec2 {
+        let p = self.pose(q);
+        self.hip + p.l + p.k2f
+    }
+
+    /// The foot's planar Jacobian `d foot / d q`, m/rad, columns `[hip, knee]`.
+    pub fn foot_jacobian(&self, q: [Real; 2]) -> Matrix2 {
+        Self::foot_jacobian_at(&self.pose(q))
+    }
+
+    pub(crate) fn foot_jacobian_at(p: &Pose) -> Matrix2 {
+        Matrix2::from_columns(&[perp(p.l + p.k2f), perp(p.k2f)])
+    }
+
+    /// The centres of mass of link 1 and link 2 in `{B}`, m.
+    pub fn coms(&self, q: [Real; 2]) -> [Vec2; 2] {
+        let p = self.pose(q);
+        [self.hip + p.r1, self.hip + p.l + p.r2]
+    }
+
+    /// The Jacobians `d p_k / d q` of the centres of mass of link 1 and
+    /// link 2, m/rad, columns `[hip, knee]`.
+    pub fn com_jacobians(&self, q: [Real; 2]) -> [Matrix2; 2] {
+        let p = self.pose(q);
+        [
+            Matrix2::from_columns(&[perp(p.r1), Vec2::zeros()]),
+            Matrix2::from_columns(&[perp(p.l + p.r2), perp(p.r2)]),
+        ]
+    }
+
+    /// The links' kinetic energy, J, for joint speeds `qd` and the trunk's
+    /// velocity `body_velocity` (m/s): `sum_k m_k |v_k|^2 / 2 + I_k w_k^2 / 2`,
+    /// evaluated from each link's velocity (not from `M`).
+    pub fn kinetic_energy(&self, q: [Real; 2], qd: [Real; 2], body_velocity: Vec2) -> Real {
+        let p = self.pose(q);
+        let [a, b] = &self.links;
+        let w1 = qd[0];
+        let w2 = qd[0] + qd[1];
+        let v1 = body_velocity + perp(p.r1) * w1;
+        let v2 = body_velocity + perp(p.l) * w1 + perp(p.r2) * w2;
+        0.5 * (a.mass * v1.norm_squared()
+            + a.inertia * w1 * w1
+            + b.mass * v2.norm_squared()
+            + b.inertia * w2 * w2)
+    }
+
+    /// The links' potential energy relative to the trunk's centroid in
+    /// gravity `g` (m/s^2, `{W}`): `-sum_k m_k g . p_k`, J.
+    pub fn potential_energy(&self, q: [Real; 2], g: Vec2) -> Real {
+        let [a, b] = &self.links;
+        let [p1, p2] = self.coms(q);
+        -(a.mass * g.dot(&p1) + b.mass * g.dot(&p2))
+    }
+
+    /// The wrench the links need to move as prescribed: the sum over both
+    /// links of `m_k (a_k - g)` (N) and of their moments about the trunk's
+    /// centroid, `p_k x m_k (a_k - g) + I_k w_k'` (N m), for the trunk's
+    /// acceleration `body_acc` and gravity `g` (m/s^2, `{W}`).
+    ///
+    /// The whole robot's external forces (the feet) must supply the sum of
+    /// this over the legs plus the trunk's `m_t (a_b - g)`.
+    pub fn required_wrench(&self, s: &JointState, body_acc: Vec2, g: Vec2) -> Wrench {
+        self.required_wrench_at(&self.pose(s.q), s, body_acc, g)
+    }
+
+    pub(crate) fn required_wrench_at(
+        &self,
+        p: &Pose,
+        s: &JointState,
+        body_acc: Vec2,
+        g: Vec2,
+    ) -> Wrench {
+        let [a, b] = &self.links;
+        let (w1, al1) = (s.qd[0], s.qdd[0]);
+        let (w2, al2) = (s.qd[0] + s.qd[1], s.qdd[0] + s.qdd[1]);
+        let ag = body_acc - g;
+        // Accelerations of the centres of mass minus g.
+        let a1 = ag + perp(p.r1) * al1 - p.r1 * (w1 * w1);
+        let a2 = ag + perp(p.l) * al1 - p.l * (w1 * w1) + perp(p.r2) * al2 - p.r2 * (w2 * w2);
+        let f1 = a1 * a.mass;
+        let f2 = a2 * b.mass;
+        let p1 = self.hip + p.r1;
+        let p2 = self.hip + p.l + p.r2;
+        Wrench {
+            force: f1 + f2,
+            moment: cross(p1, f1) + a.inertia * al1 + cross(p2, f2) + b.inertia * al2,
+        }
+    }
+
+    /// The torque parts of this leg for one model, with the wall's force
+    /// `foot_force` on the foot (N, `{W}`; zero for a swing leg), the trunk's
+    /// acceleration `body_acc` and gravity `g` (m/s^2, `{W}`).
+    ///
+    /// [`Model::Paper`] evaluates eqs. (6)-(7) as printed, with the paper's
+    /// `g` read as `-g.y` (the magnitude of gravity along `-y`) and `y_c''`
+    /// as `body_acc.y`; the configured centres of mass and inertias are not
+    /// used, only the link masses and lengths.
+    pub fn torques(
+        &self,
+        model: Model,
+        s: &JointState,
+        body_acc: Vec2,
+        g: Vec2,
+        foot_force: Vec2,
+    ) -> TorqueParts {
+        let p = self.pose(s.q);
+        let mut t = self.torques_at(model, &p, s, body_acc, g);
+        t.foot = Self::foot_part(&p, foot_force);
+        t.close();
+        t
+    }
+
+    /// `-J^T F`, N m.
+    pub(crate) fn foot_part(p: &Pose, f: Vec2) -> [Real; 2] {
+        [-cross(p.l + p.k2f, f), -cross(p.k2f, f)]
+    }
+
+    /// The parts without the foot's (foot and total left zero).
+    pub(crate) fn torques_at(
+        &self,
+        model: Model,
+        p: &Pose,
+        s: &JointState,
+        body_acc: Vec2,
+        g: Vec2,
+    ) -> TorqueParts {
+        match model {
+            Model::RigidBody => self.rigid_body_at(p, s, body_acc, g),
+            Model::Paper => self.paper_at(p, s, body_acc, g),
+        }
+    }
+
+    fn rigid_body_at(&self, p: &Pose, s: &JointState, body_acc: Vec2, g: Vec2) -> TorqueParts {
+        let m = self.mass_matrix_at(p);
+        let qdd = Vec2::new(s.qdd[0], s.qdd[1]);
+        let inertial = m * qdd;
+        let c = self.coupling_at(p);
+        let ct = c.transpose();
+        let gr = -(ct * g);
+        let body = ct * body_acc;
+        TorqueParts {
+            inertial: [inertial.x, inertial.y],
+            coriolis: self.coriolis_at(p, s.qd),
+            gravity: [gr.x, gr.y],
+            body: [body.x, body.y],
+            foot: [0.0; 2],
+            total: [0.0; 2],
+        }
+    }
+
+    fn paper_at(&self, p: &Pose, s: &JointState, body_acc: Vec2, g: Vec2) -> TorqueParts {
+        let (m1, m2) = (self.links[0].mass, self.links[1].mass);
+        let (l1, l2) = (self.l1, self.l2);
+        let (c3, s3) = (p.c3, p.s3);
+        let (c12, c123) = (p.e1.x, p.e2.x);
+        let [td2, td3] = s.qd;
+        let [tdd2, tdd3] = s.qdd;
+        let g = -g.y; // the paper's g: the magnitude of gravity along -y
+        let yc = body_acc.y; // the paper's y_c''
+        let k = 13.0 / 12.0;
+        // Eq. (6).
+        let m11 = k * m1 * l1 * l1 + m2 * l1 * l1 + k * m2 * l2 * l2 + 2.0 * m2 * l1 * l2 * c3;
+        let m12 = k * m2 * l2 * l2 + m2 * l1 * l2 * c3;
+        // Eq. (7).
+        let m21 = k * m2 * l2 * l2 + m2 * l1 * l2 * c3;
+        let m22 = k * m2 * l2 * l2;
+        TorqueParts {
+            inertial: [m11 * tdd2 + m12 * tdd3, m21 * tdd2 + m22 * tdd3],
+            coriolis: [
+                -m2 * l1 * l2 * s3 * td3 * (2.0 * td2 + td3),
+                // Eq. (7) as printed: theta2_dot, not squared.
+                m2 * l1 * l2 * s3 * td2,
+            ],
+            gravity: [
+                0.5 * m1 * g * l1 * c12 + 0.5 * m2 * g * l2 * c123 + m2 * g * l1 * c12,
+                0.5 * m2 * g * l2 * c123,
+            ],
+            body: [
+                ((m1 + m2) * l1 * c12 + m2 * l2 * c123) * yc,
+                m2 * l2 * c123 * yc,
+            ],
+            foot: [0.0; 2],
+            total: [0.0; 2],
+        }
+    }
+}

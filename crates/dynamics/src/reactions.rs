@@ -1,0 +1,671 @@
+//! The wall's forces on the support feet, from the whole robot's planar
+//! equations of motion (see [`ReactionProblem`]).
+
+use crate::leg::{cross, perp};
+use crate::{Error, FootReactions, Real, Vec2};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::householder;
+use faer::linalg::qr::no_pivoting::{factor as qr_factor, solve as qr_solve};
+use faer::linalg::svd::{self, ComputeSvdVectors};
+use faer::prelude::*;
+use faer::{Accum, Conj, Par};
+use nalgebra::{Matrix6, Matrix6x3, SVD, Vector3, Vector6};
+use tripod_geometry::Matrix2;
+
+/// A planar force and the moment about `+z` that goes with it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Wrench {
+    /// Force, N.
+    pub force: Vec2,
+    /// Moment about `+z`, N m (about the point its user names).
+    pub moment: Real,
+}
+
+impl Wrench {
+    /// The zero wrench.
+    pub const ZERO: Wrench = Wrench {
+        force: Vec2::new(0.0, 0.0),
+        moment: 0.0,
+    };
+
+    /// Whether both parts are finite.
+    pub fn is_finite(&self) -> bool {
+        self.force.x.is_finite() && self.force.y.is_finite() && self.moment.is_finite()
+    }
+}
+
+impl std::ops::Add for Wrench {
+    type Output = Wrench;
+    fn add(self, o: Wrench) -> Wrench {
+        Wrench {
+            force: self.force + o.force,
+            moment: self.moment + o.moment,
+        }
+    }
+}
+
+impl std::ops::AddAssign for Wrench {
+    fn add_assign(&mut self, o: Wrench) {
+        *self = *self + o;
+    }
+}
+
+/// What the reaction rules need to know of one foot.
+///
+/// # Frames
+/// `position` is in the body frame `{B}` (relative to the trunk's centroid);
+/// `jacobian` maps joint rates to foot velocity in `{B}` axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FootInput {
+    /// The foot, m, in `{B}`.
+    pub position: Vec2,
+    /// The foot's Jacobian `d foot / d q`, m/rad, columns `[hip, knee]`.
+    pub jacobian: Matrix2,
+    /// The leg's joint torques without the foot's part (`M q'' + H + G + B
+    /// a_b`), N m, `[hip, knee]`.
+    pub torque: [Real; 2],
+}
+
+impl Default for FootInput {
+    fn default() -> Self {
+        Self {
+            position: Vec2::zeros(),
+            jacobian: Matrix2::zeros(),
+            torque: [0.0; 2],
+        }
+    }
+}
+
+/// The whole robot's balance at one instant.
+///
+/// With `n` feet on the wall the unknowns are the `2n` components of their
+/// forces `F_i` and the equations are the three of planar balance: the
+/// forces sum to the required force and their moments (about the trunk's
+/// centroid) to the required moment:
+///
+/// ```text
+/// sum_i F_i = f_req,   sum_i p_i x F_i = n_req        (A F = b, A is 3 x 2n)
+/// ```
+///
+/// * `n = 2` (the paper's support phase): 4 unknowns, 3 equations, one free
+///   internal force (the two feet squeezing or pulling apart along the line
+///   between them). [`FootReactions::MinNorm`] takes the smallest forces,
+///   [`FootReactions::MinTorque`] the smallest sum of squared joint torques
+///   of the support legs, `sum_i |tau0_i - J_i^T F_i|^2`, subject to
+///   balance.
+/// * `n = 3` (touch-down instants): 6 unknowns, 3 free; the same two rules.
+/// * `n = 1`: 2 unknowns, 3 equations. The force balance is met exactly
+///   (`F = f_req`, the only force that moves the robot's centre of mass as
+///   prescribed) and the moment the point foot cannot supply is reported as
+///   the residual. This is the least-squares solution with the force
+///   equations weighted infinitely; any finite weighting would need an
+///   arbitrary length to compare newtons with newton-metres.
+/// * Several feet at one point (closer than `1e-9` of their distance from
+///   the centroid): as one foot, the force shared equally.
+/// * `n = 0`, or [`FootReactions::None`]: no forces; the whole required
+///   wrench is the residual.
+///
+/// When the torque cost does not fix the internal force (support legs at a
+/// singularity, the foot force along a straight leg costing no torque), the
+/// free part is taken as small as possible, i.e. the minimum-norm minimiser.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReactionProblem {
+    /// The wrench the feet must supply: the sum over all bodies of
+    /// `m (a - g)` and of their moments about the trunk's centroid
+    /// (N, N m).
+    pub required: Wrench,
+    /// Which feet are on the wall; index 0 is leg 1.
+    pub support: [bool; 3],
+    /// Each foot (only the support feet's entries are read).
+    pub feet: [FootInput; 3],
+}
+
+impl ReactionProblem {
+    /// The sum over the support legs of their squared joint torques with
+    /// foot forces `forces` (N, `{W}`), `sum_i |tau0_i - J_i^T F_i|^2`, N^2 m^2.
+    pub fn torque_cost(&self, forces: &[Vec2; 3]) -> Real {
+        (0..3)
+            .filter(|&i| self.support[i])
+            .map(|i| {
+                let f = &self.feet[i];
+                let t = f.jacobian.transpose() * forces[i];
+                (f.torque[0] - t.x).powi(2) + (f.torque[1] - t.y).powi(2)
+            })
+            .sum()
+    }
+
+    /// What `forces` leave unbalanced: the required wrench minus the forces'
+    /// sum and their moment about the centroid (N, N m).
+    pub fn residual(&self, forces: &[Vec2; 3]) -> Wrench {
+        let mut r = self.required;
+        for (foot, f) in self.feet.iter().zip(forces) {
+            r.force -= f;
+            r.moment -= cross(foot.position, *f);
+        }
+        r
+    }
+}
+
+/// The wall's force on each foot and what they leave unbalanced.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Reactions {
+    /// The wall's force on each foot, N, `{W}`; zero for a swing foot.
+    pub forces: [Vec2; 3],
+    /// The required wrench the forces do not supply (N, N m about the
+    /// centroid): zero up to round-off with two or three separate feet.
+    pub residual: Wrench,
+}
+
+/// The support feet, their centroid-shifted positions and the shifted
+/// balance, or the answer when no solver is needed.
+struct Prepared {
+    idx: [usize; 3],
+    n: usize,
+    /// Foot positions relative to their mean, m.
+    shifted: [Vec2; 3],
+    /// `sum |shifted|^2`, m^2.
+    spread: Real,
+    /// The required moment about the feet's mean, N m.
+    moment: Real,
+}
+
+enum Plan {
+    Done(Reactions),
+    Solve(Prepared),
+}
+
+fn check(p: &ReactionProblem) -> Result<(), Error> {
+    if !p.required.is_finite() {
+        return Err(Error::ReactionInput {
+            what: "required wrench",
+        });
+    }
+    const WHAT: [[&str; 3]; 3] = [
+        ["foot 1 position", "foot 1 jacobian", "foot 1 torque"],
+        ["foot 2 position", "foot 2 jacobian", "foot 2 torque"],
+        ["foot 3 position", "foot 3 jacobian", "foot 3 torque"],
+    ];
+    for (i, f) in p.feet.iter().enumerate() {
+        if !p.support[i] {
+            continue;
+        }
+        let finite = |v: &[Real]| v.iter().all(|x| x.is_finite());
+        for (k, ok) in [
+            finite(f.position.as_slice()),
+            finite(f.jacobian.as_slice()),
+            finite(&f.torque),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if !ok {
+                return Err(Error::ReactionInput { what: WHAT[i][k] });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn prepare(rule: FootReactions, p: &ReactionProblem) -> Plan {
+    let mut idx = [0; 3];
+    let mut n = 0;
+    for i in 0..3 {
+        if p.support[i] {
+            idx[n] = i;
+            n += 1;
+        }
+    }
+    if n == 0 || rule == FootReactions::None {
+        return Plan::Done(Reactions {
+            forces: [Vec2::zeros(); 3],
+            residual: p.required,
+        });
+    }
+    let mut mean = Vec2::zeros();
+    let mut far = 0.0;
+    for &i in &idx[..n] {
+        mean += p.feet[i].position;
+        far += p.feet[i].position.norm_squared();
+    }
+    mean /= n as Real;
+    let mut shifted = [Vec2::zeros(); 3];
+    let mut spread = 0.0;
+    for (k, &i) in idx[..n].iter().enumerate() {
+        shifted[k] = p.feet[i].position - mean;
+        spread += shifted[k].norm_squared();
+    }
+    if spread <= 1e-18 * far {
+        // One foot, or all at one point: force balance only.
+        let mut forces = [Vec2::zeros(); 3];
+        for &i in &idx[..n] {
+            forces[i] = p.required.force / n as Real;
+        }
+        return Plan::Done(Reactions {
+            forces,
+            residual: p.residual(&forces),
+        });
+    }
+    Plan::Solve(Prepared {
+        idx,
+        n,
+        shifted,
+        spread,
+        moment: p.required.moment - cross(mean, p.required.force),
+    })
+}
+
+/// The minimum-norm forces: with positions `q_i` relative to the feet's mean,
+/// `F_i = f_req / n + perp(q_i) n'_req / sum |q_j|^2` (`n'_req` the required
+/// moment about that mean).
+fn min_norm(p: &ReactionProblem, s: &Prepared) -> [Vec2; 3] {
+    let mut forces = [Vec2::zeros(); 3];
+    let share = p.required.force / s.n as Real;
+    let turn = s.moment / s.spread;
+    for k in 0..s.n {
+        forces[s.idx[k]] = share + perp(s.shifted[k]) * turn;
+    }
+    forces
+}
+
+/// The rank tolerance of the torque least squares: a free internal force
+/// direction whose torque is below `1e-10` of the Jacobians' size costs
+/// nothing.
+fn rank_tol(p: &ReactionProblem, s: &Prepared) -> Real {
+    let j2: Real = s.idx[..s.n]
+        .iter()
+        .map(|&i| p.feet[i].jacobian.norm_squared())
+        .sum();
+    1e-10 * j2.sqrt()
+}
+
+/// The wall's forces on the support feet under `rule`, by closed forms and
+/// fixed-size linear algebra (nalgebra, on the stack): allocates nothing.
+///
+/// Two feet (the common case) take a few dozen flops: the minimum-norm
+/// forces in closed form, then for `MinTorque` the one free internal force
+/// along the line between the feet by a one-dimensional least squares.
+/// Three feet project the torque least squares onto the three-dimensional
+/// null space of the balance and solve it by a 6 x 3 QR (an SVD if it is
+/// rank-deficient). See [`ReactionProblem`] for one foot and the
+/// degenerate cases. [`FaerReactionSolver`] solves the same problem with faer.
+///
+/// Fails with [`Error::ReactionInput`] when the required wrench or a
+/// support foot's data is not finite (swing feet are not read).
+///
+/// # Example
+/// Two feet 0.2 m apart under a 1 N load at their midpoint share it:
+/// ```
+/// use tripod_dynamics::{FootInput, FootReactions, ReactionProblem, Vec2, Wrench, solve_reactions};
+/// use tripod_geometry::Matrix2;
+/// let foot = |x: f64| FootInput {
+///     position: Vec2::new(x, -0.1),
+///     jacobian: Matrix2::new(0.0, 0.0, 0.1, 0.05),
+///     torque: [0.0; 2],
+/// };
+/// let p = ReactionProblem {
+///     required: Wrench { force: Vec2::new(0.0, 1.0), moment: 0.0 },
+///     support: [true, true, false],
+///     feet: [foot(-0.1), foot(0.1), FootInput::default()],
+/// };
+/// let r = solve_reactions(FootReactions::MinNorm, &p).unwrap();
+/// assert!((r.forces[0] - Vec2::new(0.0, 0.5)).norm() < 1e-15);
+/// assert!((r.forces[1] - Vec2::new(0.0, 0.5)).norm() < 1e-15);
+/// ```
+pub fn solve_reactions(rule: FootReactions, p: &ReactionProblem) -> Result<Reactions, Error> {
+    check(p)?;
+    let s = match prepare(rule, p) {
+        Plan::Done(r) => return Ok(r),
+        Plan::Solve(s) => s,
+    };
+    let mut forces = min_norm(p, &s);
+    if rule == FootReactions::MinTorque {
+        if s.n == 2 {
+            min_torque_two(p, &s, &mut forces);
+        } else {
+            min_torque_three(p, &s, &mut forces);
+        }
+    }
+    Ok(Reactions {
+        forces,
+        residual: p.residual(&forces),
+    })
+}
+
+/// `e_i = tau0_i - J_i^T F_i`, N m.
+fn torque_left(p: &ReactionProblem, i: usize, f: Vec2) -> Vec2 {
+    let foot = &p.feet[i];
+    Vec2::new(foot.torque[0], foot.torque[1]) - foot.jacobian.transpose() * f
+}
+
+fn min_torque_two(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; 3]) {
+    let (a, b) = (s.idx[0], s.idx[1]);
+    let d = (s.shifted[0] - s.shifted[1]).normalize();
+    // F_a = F_a0 + t d, F_b = F_b0 - t d keeps the balance for every t.
+    let va = p.feet[a].jacobian.transpose() * d;
+    let vb = -(p.feet[b].jacobian.transpose() * d);
+    let (ea, eb) = (torque_left(p, a, forces[a]), torque_left(p, b, forces[b]));
+    let vv = va.norm_squared() + vb.norm_squared();
+    let tol = rank_tol(p, s);
+    if vv > tol * tol {
+        let t = (va.dot(&ea) + vb.dot(&eb)) / vv;
+        forces[a] += d * t;
+        forces[b] -= d * t;
+    }
+}
+
+fn min_torque_three(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; 3]) {
+    // Projector onto the null space of the balance, with the feet's mean as
+    // the moment point: the rows [I I I] / sqrt 3 (twice) and w / |w|, with
+    // w = [perp q_1; perp q_2; perp q_3], are orthonormal.
+    let mut w = Vector6::zeros();
+    for k in 0..3 {
+        let v = perp(s.shifted[k]);
+        w[2 * k] = v.x;
+        w[2 * k + 1] = v.y;
+    }
+    let mut proj = Matrix6::identity() - w * w.transpose() / s.spread;
+    for r in 0..6 {
+        for c in 0..6 {
+            if r % 2 == c % 2 {
+                proj[(r, c)] -= 1.0 / 3.0;
+            }
+        }
+    }
+    // An orthonormal basis of its range by pivoted Gram-Schmidt.
+    let mut basis = Matrix6x3::zeros();
+    for k in 0..3 {
+        let (mut best, mut norm): (usize, Real) = (0, -1.0);
+        for c in 0..6 {
+            let nc = proj.column(c).norm_squared();
+            if nc > norm {
+                (best, norm) = (c, nc);
+            }
+        }
+        let u = proj.column(best) / norm.sqrt();
+        proj -= u * (u.transpose() * proj);
+        basis.set_column(k, &u);
+    }
+    // Torque least squares in the null space: min |e - C N z|.
+    let mut cmat = Matrix6::zeros();
+    let mut e = Vector6::zeros();
+    for k in 0..3 {
+        let i = s.idx[k];
+        cmat.fixed_view_mut::<2, 2>(2 * k, 2 * k)
+            .copy_from(&p.feet[i].jacobian.transpose());
+        let ek = torque_left(p, i, forces[i]);
+        e[2 * k] = ek.x;
+        e[2 * k + 1] = ek.y;
+    }
+    let g = cmat * basis;
+    let tol = rank_tol(p, s);
+    let qr = g.qr();
+    let r = qr.r();
+    let rmin = (0..3)
+        .map(|k| r[(k, k)].abs())
+        .fold(Real::INFINITY, Real::min);
+    let z: Vector3<Real> = if rmin > tol {
+        let mut rhs = e;
+        qr.q_tr_mul(&mut rhs);
+        r.solve_upper_triangular(&rhs.fixed_rows::<3>(0).into_owned())
+            .unwrap_or_else(Vector3::zeros)
+    } else {
+        // Finite input converges in a few sweeps; the cap only guards.
+        SVD::try_new(g, true, true, Real::EPSILON, 1000)
+            .and_then(|svd| svd.solve(&e, tol).ok())
+            .unwrap_or_else(Vector3::zeros)
+    };
+    let df = basis * z;
+    for k in 0..3 {
+        forces[s.idx[k]] += Vec2::new(df[2 * k], df[2 * k + 1]);
+    }
+}
+
+/// The equality-constrained least squares of the foot reactions solved with
+/// faer, in place, on preallocated matrices and a preallocated
+/// [`MemStack`] buffer: after [`FaerReactionSolver::new`] it allocates
+/// nothing.
+///
+/// For `n` = 2 or 3 separate support feet (`k = 2n` unknowns):
+/// 1. QR of `A^T` (k x 3): `A^T = Q [R; 0]`. The minimum-norm balance is
+///    `F_0 = Q [R^-T b; 0]` and the last `k - 3` columns of `Q`, `Z`, are an
+///    orthonormal basis of the free internal forces.
+/// 2. For `MinTorque`: `G = C Z` with `C = diag(J_i^T)`, then the least
+///    squares `min |(tau0 - C F_0) - G z|` by a QR of `G` (an SVD with the
+///    small singular values dropped when `G` is rank-deficient), and
+///    `F = F_0 + Z z`.
+///
+/// It gives the same forces as [`solve_reactions`] (to round-off) by a
+/// different route, and is slower on these tiny matrices (about 1 us
+/// against tens of ns for two feet): [`crate::tick`] uses it only when the
+/// model asks for [`crate::ReactionSolver::Faer`].
+pub struct FaerReactionSolver {
+    /// `A^T`, then its QR factors (k x 3).
+    at: Mat<Real>,
+    /// Householder coefficients of the first QR (1 x 3).
+    at_h: Mat<Real>,
+    /// The null-space basis `Z` (k x (k-3)).
+    z: Mat<Real>,
+    /// `G = C Z`, then its QR factors.
+    g: Mat<Real>,
+    /// Householder coefficients of the second QR (1 x (k-3)).
+    g_h: Mat<Real>,
+    /// `C = diag(J_i^T)` (k x k).
+    c: Mat<Real>,
+    /// The forces (k x 1).
+    f: Mat<Real>,
+    /// The torque residual, then the least-squares solution (k x 1).
+    e: Mat<Real>,
+    /// Thin SVD of `G`.
+    s: Mat<Real>,
+    u: Mat<Real>,
+    v: Mat<Real>,
+    buf: MemBuffer,
+}
+
+impl std::fmt::Debug for FaerReactionSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FaerReactionSolver")
+            .field("scratch_bytes", &self.buf.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Default for FaerReactionSolver {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl FaerReactionSolver {
+    /// Allocates the matrices and the scratch buffer for up to three feet.
+    pub fn new() -> Self {
+        let par = Par::Seq;
+        let mut reqs = Vec::new();
+        for k in [4, 6] {
+            let r = k - 3;
+            reqs.extend([
+                qr_factor::qr_in_place_scratch::<Real>(k, 3, 1, par, default()),
+                qr_factor::qr_in_place_scratch::<Real>(k, r, 1, par, default()),
+                householder::apply_block_householder_sequence_on_the_left_in_place_scratch::<Real>(
+                    k, 1, k,
+                ),
+                qr_solve::solve_lstsq_in_place_scratch::<Real>(k, r, 1, 1, par),
+                svd::svd_scratch::<Real>(
+                    k,
+                    r,
+                    ComputeSvdVectors::Thin,
+                    ComputeSvdVectors::Thin,
+                    par,
+                    default(),
+                ),
+            ]);
+        }
+        Self {
+            at: Mat::zeros(6, 3),
+            at_h: Mat::zeros(1, 3),
+            z: Mat::zeros(6, 3),
+            g: Mat::zeros(6, 3),
+            g_h: Mat::zeros(1, 3),
+            c: Mat::zeros(6, 6),
+            f: Mat::zeros(6, 1),
+            e: Mat::zeros(6, 1),
+            s: Mat::zeros(3, 1),
+            u: Mat::zeros(6, 3),
+            v: Mat::zeros(3, 3),
+            buf: MemBuffer::new(StackReq::any_of(&reqs)),
+        }
+    }
+
+    /// The wall's forces on the support feet under `rule` (the same problem
+    /// and answer as [`solve_reactions`]). Allocates nothing.
+    ///
+    /// Fails with [`Error::ReactionInput`] when the required wrench or a
+    /// support foot's data is not finite.
+    pub fn solve(&mut self, rule: FootReactions, p: &ReactionProblem) -> Result<Reactions, Error> {
+        check(p)?;
+        let s = match prepare(rule, p) {
+            Plan::Done(r) => return Ok(r),
+            Plan::Solve(s) => s,
+        };
+        let (n, k) = (s.n, 2 * s.n);
+        let r = k - 3;
+        let par = Par::Seq;
+        let stack = MemStack::new(&mut self.buf);
+
+        // A^T: rows per unknown, columns (fx, fy, moment about the centroid).
+        let mut at = self.at.as_mut().subrows_mut(0, k);
+        for (m, &i) in s.idx[..n].iter().enumerate() {
+            let pos = p.feet[i].position;
+            at[(2 * m, 0)] = 1.0;
+            at[(2 * m, 1)] = 0.0;
+            at[(2 * m, 2)] = -pos.y;
+            at[(2 * m + 1, 0)] = 0.0;
+            at[(2 * m + 1, 1)] = 1.0;
+            at[(2 * m + 1, 2)] = pos.x;
+        }
+        qr_factor::qr_in_place(at.rb_mut(), self.at_h.as_mut(), par, stack, default());
+        let at = self.at.as_ref().subrows(0, k);
+
+        // F_0 = Q [R^-T b; 0].
+        let mut f = self.f.as_mut().subrows_mut(0, k);
+        f[(0, 0)] = p.required.force.x;
+        f[(1, 0)] = p.required.force.y;
+        f[(2, 0)] = p.required.moment;
+        for row in 3..k {
+            f[(row, 0)] = 0.0;
+        }
+        faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+            at.subrows(0, 3).transpose(),
+            f.rb_mut().subrows_mut(0, 3),
+            par,
+        );
+        householder::apply_block_householder_sequence_on_the_left_in_place_with_conj(
+            at,
+            self.at_h.as_ref(),
+            Conj::No,
+            f.rb_mut(),
+            par,
+            stack,
+        );
+
+        if rule == FootReactions::MinTorque {
+            // Z = Q [0; I].
+            let mut z = self.z.as_mut().submatrix_mut(0, 0, k, r);
+            z.fill(0.0);
+            for j in 0..r {
+                z[(3 + j, j)] = 1.0;
+            }
+            householder::apply_block_householder_sequence_on_the_left_in_place_with_conj(
+                at,
+                self.at_h.as_ref(),
+                Conj::No,
+                z.rb_mut(),
+                par,
+                stack,
+            );
+            // C = diag(J_i^T), e = tau0 - C F_0.
+            let mut c = self.c.as_mut().submatrix_mut(0, 0, k, k);
+            c.fill(0.0);
+            let mut e = self.e.as_mut().subrows_mut(0, k);
+            for (m, &i) in s.idx[..n].iter().enumerate() {
+                let foot = &p.feet[i];
+                for a in 0..2 {
+                    for b in 0..2 {
+                        c[(2 * m + a, 2 * m + b)] = foot.jacobian[(b, a)];
+                    }
+                    e[(2 * m + a, 0)] = foot.torque[a];
+                }
+            }
+            let c = self.c.as_ref().submatrix(0, 0, k, k);
+            let z = self.z.as_ref().submatrix(0, 0, k, r);
+            faer::linalg::matmul::matmul(e.rb_mut(), Accum::Add, c, f.rb(), -1.0, par);
+            let mut g = self.g.as_mut().submatrix_mut(0, 0, k, r);
+            faer::linalg::matmul::matmul(g.rb_mut(), Accum::Replace, c, z, 1.0, par);
+
+            let tol = rank_tol(p, &s);
+            // The QR overwrites G; the rank-deficient branch rebuilds it.
+            let mut g_h = self.g_h.as_mut().subcols_mut(0, r);
+            qr_factor::qr_in_place(g.rb_mut(), g_h.rb_mut(), par, stack, default());
+            let rmin = (0..r)
+                .map(|j| g[(j, j)].abs())
+                .fold(Real::INFINITY, Real::min);
+            let solved = if rmin > tol {
+                qr_solve::solve_lstsq_in_place(g.rb(), g_h.rb(), g.rb(), e.rb_mut(), par, stack);
+                true
+            } else {
+                // Rank-deficient: rebuild G and take the minimum-norm
+                // solution from its SVD.
+                let mut g = self.g.as_mut().submatrix_mut(0, 0, k, r);
+                faer::linalg::matmul::matmul(g.rb_mut(), Accum::Replace, c, z, 1.0, par);
+                let mut u = self.u.as_mut().submatrix_mut(0, 0, k, r);
+                let mut v = self.v.as_mut().submatrix_mut(0, 0, r, r);
+                let mut sv = self.s.as_mut().subrows_mut(0, r);
+                let ok = svd::svd(
+                    g.rb(),
+                    sv.rb_mut().col_mut(0).as_diagonal_mut(),
+                    Some(u.rb_mut()),
+                    Some(v.rb_mut()),
+                    par,
+                    stack,
+                    default(),
+                )
+                .is_ok();
+                if ok {
+                    // z = V diag(1/s) U^T e, dropping s <= tol; stored in e's
+                    // first r rows.
+                    let mut zt = [0.0; 3];
+                    for (j, zj) in zt.iter_mut().enumerate().take(r) {
+                        let sj = sv[(j, 0)];
+                        if sj > tol {
+                            let ute: Real = (0..k).map(|row| u[(row, j)] * e[(row, 0)]).sum();
+                            *zj = ute / sj;
+                        }
+                    }
+                    for row in 0..r {
+                        e[(row, 0)] = (0..r).map(|j| v[(row, j)] * zt[j]).sum();
+                    }
+                }
+                ok
+            };
+            if solved {
+                faer::linalg::matmul::matmul(
+                    f.rb_mut(),
+                    Accum::Add,
+                    z,
+                    e.rb().subrows(0, r),
+                    1.0,
+                    par,
+                );
+            }
+        }
+
+        let mut forces = [Vec2::zeros(); 3];
+        for (m, &i) in s.idx[..n].iter().enumerate() {
+            forces[i] = Vec2::new(f[(2 * m, 0)], f[(2 * m + 1, 0)]);
+        }
+        Ok(Reactions {
+            forces,
+            residual: p.residual(&forces),
+        })
+    }
+}
