@@ -69,6 +69,7 @@ fn state(support: [bool; 3]) -> RobotState {
         ],
         body_acceleration: Vec2::new(0.0, 0.2),
         support,
+        links: None,
     }
 }
 

@@ -196,6 +196,16 @@ impl LegDynamics {
             self.sin_m * c2 + self.cos_m * s2,
         );
         let e2 = Vec2::new(e1.x * c3 - e1.y * s3, e1.y * c3 + e1.x * s3);
+        self.pose_from_directions(c3, s3, e1, e2)
+    }
+
+    /// The pose from link directions already known (unit `e1`, `e2`): no
+    /// `sin` or `cos`.
+    pub(crate) fn pose_from_links(&self, e1: Vec2, e2: Vec2) -> Pose {
+        self.pose_from_directions(e1.dot(&e2), cross(e1, e2), e1, e2)
+    }
+
+    fn pose_from_directions(&self, c3: Real, s3: Real, e1: Vec2, e2: Vec2) -> Pose {
         let [a, b] = &self.links;
         Pose {
             c3,

@@ -85,6 +85,7 @@
 //!     joints: [still([0.3, 0.5]), still([-0.2, 0.6]), still([0.1, -0.7])],
 //!     body_acceleration: Vec2::zeros(),
 //!     support: [false, true, true],
+//!     links: None,
 //! };
 //! let mut out = TickOutput::default();
 //! tick(&model, &mut data, &state, &mut out).unwrap();
@@ -193,10 +194,10 @@ pub enum Model {
 /// How the free internal force between support feet is resolved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum FootReactions {
-    /// The smallest foot forces (least squares, minimum norm).
+    /// The smallest foot forces (least squares, minimum norm); the config's default.
+    #[default]
     MinNorm,
     /// The smallest sum of squared joint torques of the support legs.
-    #[default]
     MinTorque,
     /// No foot reactions at all (the paper's reported figures).
     None,

@@ -148,6 +148,10 @@ pub struct RobotState {
     pub body_acceleration: Vec2,
     /// Which feet are on the wall (in support); index 0 is leg 1.
     pub support: [bool; 3],
+    /// The unit directions of links 1 and 2 of each leg in `{B}`, when the
+    /// caller already has them (the gait's IK does): [`tick`] then computes
+    /// no `sin`/`cos`. They must agree with `joints[i].q`.
+    pub links: Option<[[Vec2; 2]; 3]>,
 }
 
 /// What [`tick`] writes: every leg's torque parts and every foot's force.
@@ -218,7 +222,12 @@ pub fn tick(
     };
     let problem = &mut data.problem;
     problem.support = state.support;
-    let poses: [Pose; 3] = std::array::from_fn(|i| model.legs[i].pose(state.joints[i].q));
+    let poses: [Pose; 3] = match &state.links {
+        Some(links) => {
+            std::array::from_fn(|i| model.legs[i].pose_from_links(links[i][0], links[i][1]))
+        }
+        None => std::array::from_fn(|i| model.legs[i].pose(state.joints[i].q)),
+    };
     for (i, (leg, p)) in model.legs.iter().zip(&poses).enumerate() {
         let s = &state.joints[i];
         out.legs[i] = leg.torques_at(params.model, p, s, ab, g);

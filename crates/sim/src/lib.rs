@@ -26,7 +26,9 @@ mod stats;
 
 pub use stats::{ComponentStats, JointStats, Stats};
 
-use tripod_dynamics::{DynamicsData, DynamicsModel, DynamicsParams, JointState, RobotState, TickOutput};
+use tripod_dynamics::{
+    DynamicsData, DynamicsModel, DynamicsParams, JointState, RobotState, TickOutput,
+};
 use tripod_gait::{Gait, GaitParams, GaitSample, Phase, Start};
 use tripod_geometry::Real;
 use tripod_kinematics::Robot;
@@ -128,7 +130,10 @@ pub struct TickData {
 impl TickData {
     /// A workspace for `ctrl`.
     pub fn new(ctrl: &Controller) -> Self {
-        Self { dynamics: DynamicsData::new(&ctrl.dynamics), state: RobotState::default() }
+        Self {
+            dynamics: DynamicsData::new(&ctrl.dynamics),
+            state: RobotState::default(),
+        }
     }
 }
 
@@ -152,10 +157,15 @@ pub fn tick(ctrl: &Controller, data: &mut TickData, t: Real, out: &mut Tick) -> 
     let s = &out.gait;
     let st = &mut data.state;
     for (i, leg) in s.legs.iter().enumerate() {
-        st.joints[i] = JointState { q: leg.q, qd: leg.qd, qdd: leg.qdd };
+        st.joints[i] = JointState {
+            q: leg.q,
+            qd: leg.qd,
+            qdd: leg.qdd,
+        };
         st.support[i] = leg.phase == Phase::Support;
     }
     st.body_acceleration = s.body_acc;
+    st.links = Some(std::array::from_fn(|i| [s.legs[i].link1, s.legs[i].link2]));
     tripod_dynamics::tick(&ctrl.dynamics, &mut data.dynamics, st, &mut out.torques)
         .map_err(|cause| Error::Dynamics { time: t, cause })
 }
@@ -163,10 +173,18 @@ pub fn tick(ctrl: &Controller, data: &mut TickData, t: Real, out: &mut Tick) -> 
 /// Runs the whole motion at `rate` Hz into `buf` (one [`Tick`] per sample,
 /// see [`Controller::tick_count`]); returns the number of ticks written.
 /// Allocates nothing.
-pub fn run(ctrl: &Controller, data: &mut TickData, rate: Real, buf: &mut [Tick]) -> Result<usize, Error> {
+pub fn run(
+    ctrl: &Controller,
+    data: &mut TickData,
+    rate: Real,
+    buf: &mut [Tick],
+) -> Result<usize, Error> {
     let n = ctrl.tick_count(rate)?;
     if buf.len() < n {
-        return Err(Error::Buffer { needed: n, given: buf.len() });
+        return Err(Error::Buffer {
+            needed: n,
+            given: buf.len(),
+        });
     }
     for (k, out) in buf[..n].iter_mut().enumerate() {
         tick(ctrl, data, ctrl.tick_time(k, rate), out)?;

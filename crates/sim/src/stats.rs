@@ -17,7 +17,12 @@ pub struct ComponentStats {
 
 impl Default for ComponentStats {
     fn default() -> Self {
-        Self { min: Real::INFINITY, max: Real::NEG_INFINITY, sum_sq: 0.0, n: 0 }
+        Self {
+            min: Real::INFINITY,
+            max: Real::NEG_INFINITY,
+            sum_sq: 0.0,
+            n: 0,
+        }
     }
 }
 
@@ -31,12 +36,20 @@ impl ComponentStats {
 
     /// Root mean square over the samples, N m.
     pub fn rms(&self) -> Real {
-        if self.n == 0 { 0.0 } else { (self.sum_sq / self.n as Real).sqrt() }
+        if self.n == 0 {
+            0.0
+        } else {
+            (self.sum_sq / self.n as Real).sqrt()
+        }
     }
 
     /// Largest magnitude, N m.
     pub fn peak(&self) -> Real {
-        if self.n == 0 { 0.0 } else { self.min.abs().max(self.max.abs()) }
+        if self.n == 0 {
+            0.0
+        } else {
+            self.min.abs().max(self.max.abs())
+        }
     }
 }
 
@@ -106,7 +119,11 @@ impl Stats {
                 s.body.add(parts.body[j]);
                 s.foot.add(parts.foot[j]);
                 s.total.add(parts.total[j]);
-                if swing { s.total_swing.add(parts.total[j]) } else { s.total_support.add(parts.total[j]) }
+                if swing {
+                    s.total_swing.add(parts.total[j])
+                } else {
+                    s.total_support.add(parts.total[j])
+                }
                 let ph = usize::from(!swing);
                 s.peak_speed = s.peak_speed.max(leg.qd[j].abs());
                 s.peak_speed_phase[ph] = s.peak_speed_phase[ph].max(leg.qd[j].abs());

@@ -293,6 +293,7 @@ fn robot_state_strategy() -> impl Strategy<Value = RobotState> {
             joints,
             body_acceleration,
             support,
+            links: None,
         })
 }
 
@@ -1116,7 +1117,7 @@ mod whole_robot {
                 (p, l)
             };
             let (pb, _, ab) = body(t);
-            let state = RobotState { joints: std::array::from_fn(|i| joint(i, t)), body_acceleration: ab, support };
+            let state = RobotState { joints: std::array::from_fn(|i| joint(i, t)), body_acceleration: ab, support, links: None };
             let mut out = TickOutput::default();
             tick(&model, &mut data, &state, &mut out).unwrap();
             let h = 1e-4;
@@ -1269,6 +1270,7 @@ mod whole_robot {
             ],
             body_acceleration: Vec2::new(0.0, 0.2),
             support,
+            links: None,
         }
     }
 
@@ -1376,6 +1378,7 @@ mod whole_robot {
             ],
             body_acceleration: Vec2::new(0.1, 0.3),
             support: [true, true, false],
+            links: None,
         };
         let mut params = paper_params(Model::RigidBody, FootReactions::MinNorm, uniform_links());
         let (_, _, norm) = run(&legs, &params, &s, ReactionSolver::ClosedForm);

@@ -41,7 +41,12 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn controller(cfg: &RobotConfig, mode: GaitMode, reactions: FootReactions, model: Model) -> Controller {
+fn controller(
+    cfg: &RobotConfig,
+    mode: GaitMode,
+    reactions: FootReactions,
+    model: Model,
+) -> Controller {
     let mut g = cfg.gait.clone();
     g.mode = mode;
     let mut d = cfg.dynamics.clone();
@@ -61,7 +66,11 @@ fn allocations_during(f: impl FnOnce()) -> usize {
 fn a_tick_allocates_nothing_after_set_up() {
     let cfg = paper_robot();
     for mode in [GaitMode::FixedFeet, GaitMode::Paper] {
-        for reactions in [FootReactions::MinNorm, FootReactions::MinTorque, FootReactions::None] {
+        for reactions in [
+            FootReactions::MinNorm,
+            FootReactions::MinTorque,
+            FootReactions::None,
+        ] {
             for model in [Model::RigidBody, Model::Paper] {
                 let ctrl = controller(&cfg, mode, reactions, model);
                 let mut data = TickData::new(&ctrl);
@@ -72,7 +81,10 @@ fn a_tick_allocates_nothing_after_set_up() {
                         tick(&ctrl, &mut data, k as Real * 1e-3, &mut out).unwrap();
                     }
                 });
-                assert_eq!(n, 0, "{mode:?} {reactions:?} {model:?}: {n} allocations in 6001 ticks");
+                assert_eq!(
+                    n, 0,
+                    "{mode:?} {reactions:?} {model:?}: {n} allocations in 6001 ticks"
+                );
             }
         }
     }
@@ -83,7 +95,10 @@ fn a_tick_with_the_faer_reaction_solver_allocates_nothing_either() {
     let cfg = paper_robot();
     for reactions in [FootReactions::MinNorm, FootReactions::MinTorque] {
         let ctrl = controller(&cfg, GaitMode::FixedFeet, reactions, Model::RigidBody);
-        let dynamics = ctrl.dynamics().clone().with_reaction_solver(tripod_dynamics::ReactionSolver::Faer);
+        let dynamics = ctrl
+            .dynamics()
+            .clone()
+            .with_reaction_solver(tripod_dynamics::ReactionSolver::Faer);
         let ctrl = Controller::from_parts(ctrl.gait().clone(), dynamics);
         let mut data = TickData::new(&ctrl);
         let mut out = Tick::default();
@@ -110,7 +125,12 @@ fn the_counting_allocator_does_count() {
 #[test]
 fn a_whole_cycle_runs_into_a_preallocated_buffer_without_allocating() {
     let cfg = paper_robot();
-    let ctrl = controller(&cfg, GaitMode::FixedFeet, FootReactions::MinNorm, Model::RigidBody);
+    let ctrl = controller(
+        &cfg,
+        GaitMode::FixedFeet,
+        FootReactions::MinNorm,
+        Model::RigidBody,
+    );
     let mut data = TickData::new(&ctrl);
     let n = ctrl.tick_count(1000.0).unwrap();
     assert_eq!(n, 6001);
@@ -120,15 +140,29 @@ fn a_whole_cycle_runs_into_a_preallocated_buffer_without_allocating() {
     assert_eq!((written, allocs), (6001, 0));
     assert_eq!(buf[6000].gait.t, 6.0);
     let mut small = vec![Tick::default(); 10];
-    assert!(matches!(run(&ctrl, &mut data, 1000.0, &mut small), Err(Error::Buffer { needed: 6001, given: 10 })));
+    assert!(matches!(
+        run(&ctrl, &mut data, 1000.0, &mut small),
+        Err(Error::Buffer {
+            needed: 6001,
+            given: 10
+        })
+    ));
     assert!(matches!(ctrl.tick_count(0.0), Err(Error::Rate { .. })));
-    assert!(matches!(ctrl.tick_count(Real::NAN), Err(Error::Rate { .. })));
+    assert!(matches!(
+        ctrl.tick_count(Real::NAN),
+        Err(Error::Rate { .. })
+    ));
 }
 
 #[test]
 fn parts_sum_to_the_total_and_swing_feet_carry_nothing() {
     let cfg = paper_robot();
-    let ctrl = controller(&cfg, GaitMode::FixedFeet, FootReactions::MinNorm, Model::RigidBody);
+    let ctrl = controller(
+        &cfg,
+        GaitMode::FixedFeet,
+        FootReactions::MinNorm,
+        Model::RigidBody,
+    );
     let mut data = TickData::new(&ctrl);
     let mut out = Tick::default();
     for k in 0..=600 {
@@ -148,7 +182,11 @@ fn parts_sum_to_the_total_and_swing_feet_carry_nothing() {
         // body speed, link accelerations are tiny).
         let weight = ctrl.dynamics().total_mass() * 9.81;
         let fy: Real = out.torques.feet.iter().map(|f| f.y).sum();
-        assert!((fy - weight).abs() < 1e-3 * weight, "t = {}: {fy} vs {weight}", out.gait.t);
+        assert!(
+            (fy - weight).abs() < 1e-3 * weight,
+            "t = {}: {fy} vs {weight}",
+            out.gait.t
+        );
     }
 }
 
@@ -216,7 +254,44 @@ fn joint_power_equals_the_rate_of_change_of_leg_energy() {
             for i in 0..3 {
                 let rate = (energy(&b, i) - energy(&a, i)) / (2.0 * h);
                 let p = power(&out, i);
-                assert!((rate - p).abs() < 1e-6 * (scale + p.abs()), "{mode:?} t={t} leg {}: {p} vs {rate}", i + 1);
+                assert!(
+                    (rate - p).abs() < 1e-6 * (scale + p.abs()),
+                    "{mode:?} t={t} leg {}: {p} vs {rate}",
+                    i + 1
+                );
+            }
+        }
+    }
+}
+
+/// The tick hands the gait's link directions to the dynamics to save the
+/// trigonometry; the torques equal those computed from the angles alone.
+#[test]
+fn torques_from_the_gaits_link_directions_equal_torques_from_angles() {
+    let cfg = paper_robot();
+    for mode in [GaitMode::FixedFeet, GaitMode::Paper] {
+        let ctrl = controller(&cfg, mode, FootReactions::MinTorque, Model::RigidBody);
+        let mut data = TickData::new(&ctrl);
+        let mut ddata = tripod_dynamics::DynamicsData::new(ctrl.dynamics());
+        let mut out = Tick::default();
+        let mut reference = tripod_dynamics::TickOutput::default();
+        for k in 0..200 {
+            let t = k as Real * 0.03;
+            tick(&ctrl, &mut data, t, &mut out).unwrap();
+            let s = &out.gait;
+            let state = tripod_dynamics::RobotState {
+                joints: std::array::from_fn(|i| tripod_dynamics::JointState { q: s.legs[i].q, qd: s.legs[i].qd, qdd: s.legs[i].qdd }),
+                body_acceleration: s.body_acc,
+                support: std::array::from_fn(|i| s.legs[i].phase == Phase::Support),
+                links: None,
+            };
+            tripod_dynamics::tick(ctrl.dynamics(), &mut ddata, &state, &mut reference).unwrap();
+            for i in 0..3 {
+                for j in 0..2 {
+                    let (a, b) = (out.torques.legs[i].total[j], reference.legs[i].total[j]);
+                    assert!((a - b).abs() < 1e-12 * (1e-3 + b.abs()), "{mode:?} t={t} leg {} joint {}: {a} vs {b}", i + 1, j + 1);
+                }
+                assert!((out.torques.feet[i] - reference.feet[i]).norm() < 1e-12);
             }
         }
     }
@@ -225,7 +300,12 @@ fn joint_power_equals_the_rate_of_change_of_leg_energy() {
 #[test]
 fn stats_match_the_ticks_they_saw() {
     let cfg = paper_robot();
-    let ctrl = controller(&cfg, GaitMode::FixedFeet, FootReactions::MinNorm, Model::RigidBody);
+    let ctrl = controller(
+        &cfg,
+        GaitMode::FixedFeet,
+        FootReactions::MinNorm,
+        Model::RigidBody,
+    );
     let mut data = TickData::new(&ctrl);
     let n = ctrl.tick_count(100.0).unwrap();
     let mut buf = vec![Tick::default(); n];
@@ -244,7 +324,10 @@ fn stats_match_the_ticks_they_saw() {
             let s = &stats.joints[i][j];
             assert_eq!((s.total.min, s.total.max), (min, max));
             assert!((s.total.rms() - rms).abs() <= 1e-15 * rms.max(1e-300));
-            let speed = buf.iter().map(|t| t.gait.legs[i].qd[j].abs()).fold(0.0, Real::max);
+            let speed = buf
+                .iter()
+                .map(|t| t.gait.legs[i].qd[j].abs())
+                .fold(0.0, Real::max);
             assert_eq!(s.peak_speed, speed);
             assert!(s.energy_abs >= s.energy_positive && s.energy_positive >= 0.0);
         }
