@@ -55,18 +55,18 @@ impl TorqueParts {
     }
 
     /// Whether every part is finite.
+    ///
+    /// One test on the sum of the twelve values (a NaN or infinity anywhere
+    /// makes the sum non-finite; so do finite values near `f64::MAX`, which
+    /// count as overflow too): the hot path's check costs a few additions.
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        [
-            self.inertial,
-            self.coriolis,
-            self.gravity,
-            self.body,
-            self.foot,
-            self.total,
-        ]
-        .iter()
-        .flatten()
-        .all(|x| x.is_finite())
+        let mut sum = 0.0;
+        for j in 0..2 {
+            sum += self.inertial[j] + self.coriolis[j] + self.gravity[j];
+            sum += self.body[j] + self.foot[j] + self.total[j];
+        }
+        sum.is_finite()
     }
 }
 

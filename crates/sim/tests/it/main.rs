@@ -280,7 +280,11 @@ fn torques_from_the_gaits_link_directions_equal_torques_from_angles() {
             tick(&ctrl, &mut data, t, &mut out).unwrap();
             let s = &out.gait;
             let state = tripod_dynamics::RobotState {
-                joints: std::array::from_fn(|i| tripod_dynamics::JointState { q: s.legs[i].q, qd: s.legs[i].qd, qdd: s.legs[i].qdd }),
+                joints: std::array::from_fn(|i| tripod_dynamics::JointState {
+                    q: s.legs[i].q,
+                    qd: s.legs[i].qd,
+                    qdd: s.legs[i].qdd,
+                }),
                 body_acceleration: s.body_acc,
                 support: std::array::from_fn(|i| s.legs[i].phase == Phase::Support),
                 links: None,
@@ -289,7 +293,12 @@ fn torques_from_the_gaits_link_directions_equal_torques_from_angles() {
             for i in 0..3 {
                 for j in 0..2 {
                     let (a, b) = (out.torques.legs[i].total[j], reference.legs[i].total[j]);
-                    assert!((a - b).abs() < 1e-12 * (1e-3 + b.abs()), "{mode:?} t={t} leg {} joint {}: {a} vs {b}", i + 1, j + 1);
+                    assert!(
+                        (a - b).abs() < 1e-12 * (1e-3 + b.abs()),
+                        "{mode:?} t={t} leg {} joint {}: {a} vs {b}",
+                        i + 1,
+                        j + 1
+                    );
                 }
                 assert!((out.torques.feet[i] - reference.feet[i]).norm() < 1e-12);
             }
