@@ -5,7 +5,8 @@ use std::process::ExitCode;
 
 /// Exit codes (documented in docs/cli.md).
 pub mod exit {
-    /// Bad command-line arguments (clap's own code).
+    /// Bad command-line arguments (clap's own code), or a run larger than
+    /// tripod's limits (samples per run, sweep combinations).
     pub const USAGE: u8 = 2;
     /// The config file is unreadable, malformed, misspelt or out of range.
     pub const CONFIG: u8 = 3;
@@ -74,26 +75,36 @@ impl AppError {
         match self {
             AppError::Usage(_) | AppError::Argument { .. } => exit::USAGE,
             AppError::Config(_) => exit::CONFIG,
-            AppError::Gait { .. } | AppError::Sim { .. } | AppError::Kinematics { .. } => exit::INFEASIBLE,
+            AppError::Gait { .. } | AppError::Sim { .. } | AppError::Kinematics { .. } => {
+                exit::INFEASIBLE
+            }
             AppError::Output { .. } => exit::OUTPUT,
         }
     }
 
-    /// Prints the error on stderr (one line, `error: ...`, then its causes)
-    /// and returns the exit code.
-    pub fn report(&self) -> ExitCode {
-        match self {
-            AppError::Usage(msg) => eprint!("{msg}"),
-            _ => {
-                let mut msg = format!("error: {self}");
-                let mut src = std::error::Error::source(self);
-                while let Some(s) = src {
-                    msg.push_str(&format!(": {s}"));
-                    src = s.source();
-                }
-                eprintln!("{msg}");
-            }
+    /// The message with its causes, on one line (what `report` prints after
+    /// `error: `).
+    pub fn message(&self) -> String {
+        let mut msg = self.to_string();
+        let mut src = std::error::Error::source(self);
+        while let Some(s) = src {
+            msg.push_str(&format!(": {s}"));
+            src = s.source();
         }
+        msg
+    }
+
+    /// Prints the error on stderr (one line, `error: ...`, then its causes;
+    /// clap's usage message for [`AppError::Usage`]) and returns the exit
+    /// code. A failure to write stderr is ignored: there is nowhere left to
+    /// report it.
+    pub fn report(&self) -> ExitCode {
+        use std::io::Write as _;
+        let mut err = std::io::stderr().lock();
+        let _ = match self {
+            AppError::Usage(msg) => write!(err, "{msg}"),
+            _ => writeln!(err, "error: {}", self.message()),
+        };
         ExitCode::from(self.exit_code())
     }
 }

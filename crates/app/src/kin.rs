@@ -1,6 +1,9 @@
 //! `tripod fk`, `tripod ik` and `tripod check`.
 
-use crate::{AppError, leg_index, pair};
+use crate::output::json;
+use crate::simulate::{MAX_SAMPLES, model_name, reactions_name};
+use crate::{AppError, Format, leg_index, pair};
+use serde::Serialize;
 use std::fmt::Write as _;
 use tripod_config::RobotConfig;
 use tripod_gait::Gait;
@@ -40,7 +43,7 @@ pub(crate) fn fk(
     cfg: &RobotConfig,
     leg: Option<usize>,
     joints: Option<&[f64]>,
-) -> Result<(), AppError> {
+) -> Result<String, AppError> {
     let mut out = String::new();
     let r = &cfg.robot;
     match (leg, joints) {
@@ -90,51 +93,143 @@ pub(crate) fn fk(
             }
         }
     }
-    print!("{out}");
-    Ok(())
+    Ok(out)
 }
 
-fn ik_leg(out: &mut String, r: &Robot, i: usize, rel: Vec2, choice: BranchChoice) {
+/// One solution of `tripod.ik.v1`.
+#[derive(Debug, Serialize)]
+pub struct IkSolutionJson {
+    /// `"positive"` (theta3 >= 0) or `"negative"`.
+    pub branch: &'static str,
+    /// `[theta2, theta3]`, deg.
+    pub q_deg: [f64; 2],
+    /// Whether the pose passes the workspace rule.
+    pub feasible: bool,
+    /// Clearance of the knee and foot from the trunk side and sector edges, m (feasible poses).
+    pub clearance_m: Option<f64>,
+    /// Why the pose is infeasible (infeasible poses).
+    pub reason: Option<String>,
+}
+
+/// One leg of `tripod.ik.v1`.
+#[derive(Debug, Serialize)]
+pub struct IkLegJson {
+    /// Leg, 1-based.
+    pub leg: usize,
+    /// Mounting angle theta1, deg.
+    pub mount_deg: f64,
+    /// The foot relative to the CG (body frame), m.
+    pub foot_m: [f64; 2],
+    /// Distance from the hip to the foot, m.
+    pub hip_distance_m: f64,
+    /// The reach annulus `[|L1 - L2|, L1 + L2]` around the hip, m.
+    pub reach_m: [f64; 2],
+    /// Why there is no solution (out of reach); then `solutions` is empty.
+    pub error: Option<String>,
+    /// Both branches.
+    pub solutions: Vec<IkSolutionJson>,
+    /// The config's branch choice: `"auto"`, `"positive"` or `"negative"`.
+    pub branch_choice: &'static str,
+    /// The branch the choice gives, if any.
+    pub selected: Option<&'static str>,
+    /// Why no branch is usable, when `selected` is null and `error` too.
+    pub selection_error: Option<String>,
+}
+
+/// `tripod ik --format json` (schema `tripod.ik.v1`, docs/cli.md).
+#[derive(Debug, Serialize)]
+pub struct IkJson<'a> {
+    /// `"tripod.ik.v1"`.
+    pub schema: &'static str,
+    /// The config's name.
+    pub robot: &'a str,
+    /// The config's source.
+    pub source: &'a str,
+    /// One entry per leg asked about (three for the start feet).
+    pub legs: Vec<IkLegJson>,
+}
+
+fn ik_leg(r: &Robot, i: usize, rel: Vec2, choice: BranchChoice) -> IkLegJson {
     let l = &r.legs()[i];
     let (min, max) = l.reach();
-    let dist = (rel - l.hip()).norm();
+    let mut leg = IkLegJson {
+        leg: i + 1,
+        mount_deg: l.params().mount.to_degrees(),
+        foot_m: [rel.x, rel.y],
+        hip_distance_m: (rel - l.hip()).norm(),
+        reach_m: [min, max],
+        error: None,
+        solutions: Vec::new(),
+        branch_choice: match choice {
+            BranchChoice::Auto => "auto",
+            BranchChoice::Fixed(b) => b.name(),
+        },
+        selected: None,
+        selection_error: None,
+    };
+    match l.ik(rel) {
+        Err(e) => leg.error = Some(e.to_string()),
+        Ok(sols) => {
+            for s in sols {
+                let (feasible, clearance_m, reason) = match r.check_pose(i, s.q) {
+                    Ok(()) => (true, Some(r.clearance_of(i, s.q)), None),
+                    Err(e) => (false, None, Some(e.to_string())),
+                };
+                leg.solutions.push(IkSolutionJson {
+                    branch: s.branch.name(),
+                    q_deg: [s.q[0].to_degrees(), s.q[1].to_degrees()],
+                    feasible,
+                    clearance_m,
+                    reason,
+                });
+            }
+            match r.select_branch(i, rel, choice) {
+                Ok(b) => leg.selected = Some(b.name()),
+                Err(e) => leg.selection_error = Some(e.to_string()),
+            }
+        }
+    }
+    leg
+}
+
+fn render_ik_leg(out: &mut String, leg: &IkLegJson) {
     let _ = writeln!(
         out,
         "leg {} (mount {:.1} deg): foot ({:.6}, {:.6}) m from the CG, {:.6} m from the hip (reach {:.3} to {:.3} m)",
-        i + 1,
-        l.params().mount.to_degrees(),
-        rel.x,
-        rel.y,
-        dist,
-        min,
-        max
+        leg.leg,
+        leg.mount_deg,
+        leg.foot_m[0],
+        leg.foot_m[1],
+        leg.hip_distance_m,
+        leg.reach_m[0],
+        leg.reach_m[1]
     );
-    match l.ik(rel) {
-        Err(e) => {
-            let _ = writeln!(out, "  no solution: {e}");
+    if let Some(e) = &leg.error {
+        let _ = writeln!(out, "  no solution: {e}");
+        return;
+    }
+    for s in &leg.solutions {
+        let verdict = match (s.clearance_m, &s.reason) {
+            (Some(c), _) => format!("feasible, clearance {c:.4} m"),
+            (None, Some(e)) => format!("infeasible: {e}"),
+            (None, None) => "infeasible".to_string(),
+        };
+        let q = [s.q_deg[0].to_radians(), s.q_deg[1].to_radians()];
+        let _ = writeln!(out, "  {:8} {}  {}", s.branch, deg(q), verdict);
+    }
+    match (leg.selected, &leg.selection_error) {
+        (Some(b), _) => {
+            let how = if leg.branch_choice == "auto" {
+                "auto picks"
+            } else {
+                "config fixes"
+            };
+            let _ = writeln!(out, "  {how}: {b}");
         }
-        Ok(sols) => {
-            for s in sols {
-                let verdict = match r.check_pose(i, s.q) {
-                    Ok(()) => format!("feasible, clearance {:.4} m", r.clearance_of(i, s.q)),
-                    Err(e) => format!("infeasible: {e}"),
-                };
-                let _ = writeln!(out, "  {:8} {}  {}", s.branch.name(), deg(s.q), verdict);
-            }
-            match r.select_branch(i, rel, choice) {
-                Ok(b) => {
-                    let how = if choice == BranchChoice::Auto {
-                        "auto picks"
-                    } else {
-                        "config fixes"
-                    };
-                    let _ = writeln!(out, "  {how}: {b}");
-                }
-                Err(e) => {
-                    let _ = writeln!(out, "  no usable branch: {e}");
-                }
-            }
+        (None, Some(e)) => {
+            let _ = writeln!(out, "  no usable branch: {e}");
         }
+        (None, None) => {}
     }
 }
 
@@ -142,119 +237,325 @@ pub(crate) fn ik(
     cfg: &RobotConfig,
     leg: Option<usize>,
     foot: Option<&[f64]>,
-) -> Result<(), AppError> {
-    let mut out = String::new();
-    match (leg, foot) {
+    format: Format,
+) -> Result<String, AppError> {
+    let legs = match (leg, foot) {
         (Some(leg), Some(f)) => {
             let i = leg_index(leg)?;
             let [x, y] = pair("--foot", f)?;
-            ik_leg(
-                &mut out,
+            vec![ik_leg(
                 &cfg.robot,
                 i,
                 Vec2::new(x, y),
                 cfg.start.branches[i],
-            );
+            )]
         }
-        _ => {
-            let _ = writeln!(
-                out,
-                "{}: IK of the start feet (angles in degrees)",
-                cfg.name
-            );
-            for i in 0..3 {
+        _ => (0..3)
+            .map(|i| {
                 let rel = cfg.start.feet[i] - cfg.start.body.xy();
-                ik_leg(&mut out, &cfg.robot, i, rel, cfg.start.branches[i]);
-            }
-        }
+                ik_leg(&cfg.robot, i, rel, cfg.start.branches[i])
+            })
+            .collect(),
+    };
+    if format == Format::Json {
+        return json(&IkJson {
+            schema: "tripod.ik.v1",
+            robot: &cfg.name,
+            source: &cfg.source,
+            legs,
+        });
     }
-    print!("{out}");
-    Ok(())
+    let mut out = String::new();
+    if legs.len() == 3 {
+        let _ = writeln!(
+            out,
+            "{}: IK of the start feet (angles in degrees)",
+            cfg.name
+        );
+    }
+    for l in &legs {
+        render_ik_leg(&mut out, l);
+    }
+    Ok(out)
 }
 
-pub(crate) fn check(cfg: &RobotConfig) -> Result<(), AppError> {
-    let mut out = String::new();
+/// `tripod check --format json` (schema `tripod.check.v1`, docs/cli.md).
+#[derive(Debug, Serialize)]
+pub struct CheckJson<'a> {
+    /// `"tripod.check.v1"`.
+    pub schema: &'static str,
+    /// The config's name.
+    pub robot: &'a str,
+    /// The config's source.
+    pub source: &'a str,
+    /// The trunk.
+    pub trunk: TrunkJson,
+    /// Link 1 (hip to knee) and link 2 (knee to foot), alike on every leg.
+    pub links: [LinkJson; 2],
+    /// The legs at the start pose.
+    pub legs: Vec<LegJson>,
+    /// The gait.
+    pub gait: GaitJson,
+    /// The torque model.
+    pub dynamics: DynamicsJson,
+    /// The workspace rule.
+    pub workspace: WorkspaceJson,
+    /// The feasibility check of the whole gait.
+    pub gait_check: GaitCheckJson,
+}
+
+/// The trunk in `tripod.check.v1`.
+#[derive(Debug, Serialize)]
+pub struct TrunkJson {
+    /// Side `a`, m.
+    pub side_m: f64,
+    /// Height `h` above the wall, m.
+    pub height_m: f64,
+    /// CG to hip, `a / (2 sqrt 3)`, m.
+    pub hip_offset_m: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Inertia about the CG normal to the wall, kg m^2.
+    pub inertia_kg_m2: f64,
+}
+
+/// A link in `tripod.check.v1`.
+#[derive(Debug, Serialize)]
+pub struct LinkJson {
+    /// 1 or 2.
+    pub link: usize,
+    /// Length, m.
+    pub length_m: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Centre of mass in the link frame (x along the link), m.
+    pub com_m: [f64; 2],
+    /// Inertia about the centre of mass normal to the wall, kg m^2.
+    pub inertia_kg_m2: f64,
+    /// The joint's limits (joint 1 = theta2 for link 1, theta3 for link 2), deg.
+    pub limits_deg: [f64; 2],
+}
+
+/// A leg at the start pose in `tripod.check.v1`.
+#[derive(Debug, Serialize)]
+pub struct LegJson {
+    /// Leg, 1-based.
+    pub leg: usize,
+    /// Mounting angle theta1, deg.
+    pub mount_deg: f64,
+    /// Start foot in the world frame (x, y on the wall), m.
+    pub start_foot_m: [f64; 2],
+    /// The IK branch in use.
+    pub branch: &'static str,
+    /// `[theta2, theta3]` at the start, deg.
+    pub q_deg: [f64; 2],
+}
+
+/// The gait in `tripod.check.v1`.
+#[derive(Debug, Serialize)]
+pub struct GaitJson {
+    /// `"fixed-feet"` or `"paper"`.
+    pub mode: &'static str,
+    /// Advance per cycle, m.
+    pub stroke_m: f64,
+    /// One cycle, s.
+    pub cycle_time_s: f64,
+    /// One stage (a third of a cycle), s.
+    pub stage_time_s: f64,
+    /// The leg that swings in stages 1, 2, 3.
+    pub swing_order: [usize; 3],
+    /// The LSPB blend factor K.
+    pub blend_k: f64,
+    /// The unit direction of travel in the wall.
+    pub direction: [f64; 2],
+}
+
+/// The torque model in `tripod.check.v1`.
+#[derive(Debug, Serialize)]
+pub struct DynamicsJson {
+    /// `"rigid-body"` or `"paper"`.
+    pub model: &'static str,
+    /// `"min-norm"`, `"min-torque"` or `"none"`.
+    pub foot_reactions: &'static str,
+    /// Gravity in the world frame, m/s^2.
+    pub gravity_m_s2: [f64; 2],
+}
+
+/// The workspace rule in `tripod.check.v1`.
+#[derive(Debug, Serialize)]
+pub struct WorkspaceJson {
+    /// Least distance of knee and foot from the trunk side and sector edges, m.
+    pub clearance_m: f64,
+    /// Least knee angle from straight and from folded, deg.
+    pub singularity_margin_deg: f64,
+}
+
+/// The gait check in `tripod.check.v1`.
+#[derive(Debug, Serialize)]
+pub struct GaitCheckJson {
+    /// Rate of the poses checked, Hz (1000, or less for a cycle longer than 10^4 s).
+    pub rate_hz: f64,
+    /// Poses checked over one cycle.
+    pub poses: usize,
+    /// Always `true` (an infeasible gait is an error, exit 4).
+    pub feasible: bool,
+}
+
+pub(crate) fn check(cfg: &RobotConfig, format: Format) -> Result<String, AppError> {
     let r = &cfg.robot;
     let l = r.legs()[0].params();
-    let _ = writeln!(out, "{} ({})", cfg.name, cfg.source);
+    let (q, b) = start_pose(cfg)?;
+    let gait = Gait::new(r, &cfg.gait, &cfg.start, 1).map_err(|cause| AppError::Gait {
+        config: cfg.source.clone(),
+        cause,
+    })?;
+    // 1 kHz, unless that is more than MAX_SAMPLES poses: a check must end.
+    let duration = gait.duration();
+    let mut dt = 1e-3;
+    if duration / dt >= (MAX_SAMPLES - 1) as f64 {
+        dt = duration / (MAX_SAMPLES - 1) as f64;
+    }
+    let n = gait.check(dt).map_err(|cause| AppError::Gait {
+        config: cfg.source.clone(),
+        cause,
+    })?;
+    let links = [0, 1].map(|j| {
+        let len = [l.l1, l.l2][j];
+        let inertia = cfg.dynamics.links[0][j];
+        LinkJson {
+            link: j + 1,
+            length_m: len,
+            mass_kg: inertia.mass,
+            com_m: [inertia.com.x, inertia.com.y],
+            inertia_kg_m2: inertia.inertia,
+            limits_deg: [l.limits[j].min.to_degrees(), l.limits[j].max.to_degrees()],
+        }
+    });
+    let g = &cfg.gait;
+    let d = &cfg.dynamics;
+    let report = CheckJson {
+        schema: "tripod.check.v1",
+        robot: &cfg.name,
+        source: &cfg.source,
+        trunk: TrunkJson {
+            side_m: cfg.trunk_side,
+            height_m: l.height,
+            hip_offset_m: l.hip_offset,
+            mass_kg: d.trunk.mass,
+            inertia_kg_m2: d.trunk.inertia,
+        },
+        links,
+        legs: (0..3)
+            .map(|i| LegJson {
+                leg: i + 1,
+                mount_deg: r.legs()[i].params().mount.to_degrees(),
+                start_foot_m: [cfg.start.feet[i].x, cfg.start.feet[i].y],
+                branch: b[i].name(),
+                q_deg: [q[i][0].to_degrees(), q[i][1].to_degrees()],
+            })
+            .collect(),
+        gait: GaitJson {
+            mode: g.mode.name(),
+            stroke_m: g.stroke,
+            cycle_time_s: g.cycle_time,
+            stage_time_s: g.cycle_time / 3.0,
+            swing_order: g.swing_order.map(|i| i + 1),
+            blend_k: g.blend_k,
+            direction: [g.direction.x, g.direction.y],
+        },
+        dynamics: DynamicsJson {
+            model: model_name(d.model),
+            foot_reactions: reactions_name(d.reactions),
+            gravity_m_s2: [d.gravity.x, d.gravity.y],
+        },
+        workspace: WorkspaceJson {
+            clearance_m: r.workspace().clearance,
+            singularity_margin_deg: r.workspace().singularity_margin.to_degrees(),
+        },
+        gait_check: GaitCheckJson {
+            rate_hz: 1.0 / dt,
+            poses: n,
+            feasible: true,
+        },
+    };
+    match format {
+        Format::Json => json(&report),
+        Format::Text => Ok(render_check(&report)),
+    }
+}
+
+fn render_check(c: &CheckJson<'_>) -> String {
+    let mut out = String::new();
+    let t = &c.trunk;
+    let _ = writeln!(out, "{} ({})", c.robot, c.source);
     let _ = writeln!(
         out,
         "  trunk: side a = {} m, height h = {} m, hip offset a/(2 sqrt 3) = {:.6} m, mass {} kg",
-        cfg.trunk_side, l.height, l.hip_offset, cfg.dynamics.trunk.mass
+        t.side_m, t.height_m, t.hip_offset_m, t.mass_kg
     );
-    for (j, (len, inertia)) in [
-        (l.l1, cfg.dynamics.links[0][0]),
-        (l.l2, cfg.dynamics.links[0][1]),
-    ]
-    .iter()
-    .enumerate()
-    {
-        let lim = l.limits[j];
+    for l in &c.links {
         let _ = writeln!(
             out,
             "  link {}: L = {} m, m = {} kg, com = ({}, {}) m, I = {:.4e} kg m^2, joint limits [{}, {}] deg",
-            j + 1,
-            len,
-            inertia.mass,
-            inertia.com.x,
-            inertia.com.y,
-            inertia.inertia,
-            lim.min.to_degrees(),
-            lim.max.to_degrees()
+            l.link,
+            l.length_m,
+            l.mass_kg,
+            l.com_m[0],
+            l.com_m[1],
+            l.inertia_kg_m2,
+            l.limits_deg[0],
+            l.limits_deg[1]
         );
     }
-    let (q, b) = start_pose(cfg)?;
-    for i in 0..3 {
-        let p = r.legs()[i].params();
-        let f = cfg.start.feet[i];
+    for l in &c.legs {
         let _ = writeln!(
             out,
             "  leg {}: mount {:.1} deg, start foot ({}, {}) m, {} branch, {}",
-            i + 1,
-            p.mount.to_degrees(),
-            f.x,
-            f.y,
-            b[i],
-            deg(q[i])
+            l.leg,
+            l.mount_deg,
+            l.start_foot_m[0],
+            l.start_foot_m[1],
+            l.branch,
+            deg([l.q_deg[0].to_radians(), l.q_deg[1].to_radians()])
         );
     }
-    let g = &cfg.gait;
+    let g = &c.gait;
     let _ = writeln!(
         out,
         "  gait: {}, stroke {} m, cycle {} s (stages of {} s), swing order {:?}, K = {}, direction ({}, {})",
-        g.mode.name(),
-        g.stroke,
-        g.cycle_time,
-        g.cycle_time / 3.0,
-        g.swing_order.map(|i| i + 1),
+        g.mode,
+        g.stroke_m,
+        g.cycle_time_s,
+        g.stage_time_s,
+        g.swing_order,
         g.blend_k,
-        g.direction.x,
-        g.direction.y
+        g.direction[0],
+        g.direction[1]
     );
-    let d = &cfg.dynamics;
+    let d = &c.dynamics;
     let _ = writeln!(
         out,
-        "  dynamics: {:?} model, {:?} foot reactions, gravity ({}, {}) m/s^2",
-        d.model, d.reactions, d.gravity.x, d.gravity.y
+        "  dynamics: {} model, {} foot reactions, gravity ({}, {}) m/s^2",
+        d.model, d.foot_reactions, d.gravity_m_s2[0], d.gravity_m_s2[1]
     );
     let _ = writeln!(
         out,
         "  workspace: clearance {} m, singularity margin {:.1} deg",
-        r.workspace().clearance,
-        r.workspace().singularity_margin.to_degrees()
+        c.workspace.clearance_m, c.workspace.singularity_margin_deg
     );
-    let gait = Gait::new(r, g, &cfg.start, 1).map_err(|cause| AppError::Gait {
-        config: cfg.source.clone(),
-        cause,
-    })?;
-    let n = gait.check(1e-3).map_err(|cause| AppError::Gait {
-        config: cfg.source.clone(),
-        cause,
-    })?;
-    let _ = writeln!(
-        out,
-        "  gait check: {n} poses over one cycle at 1 kHz, all feasible"
-    );
-    print!("{out}");
-    Ok(())
+    let k = &c.gait_check;
+    if k.rate_hz == 1000.0 {
+        let _ = writeln!(
+            out,
+            "  gait check: {} poses over one cycle at 1 kHz, all feasible",
+            k.poses
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "  gait check: {} poses over one cycle at {:.3e} Hz (the cycle is too long for 1 kHz), all feasible",
+            k.poses, k.rate_hz
+        );
+    }
+    out
 }

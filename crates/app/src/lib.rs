@@ -4,18 +4,29 @@
 //! Crates used here and why (a well-kept library beats hand-written code):
 //! - `clap` parses arguments, writes `--help` and rejects bad flags with a
 //!   usage message;
-//! - `csv` writes the time series with correct quoting, so that pandas and
-//!   spreadsheets read it as-is;
-//! - `serde_json` writes the `--format json` outputs.
+//! - `csv` writes the time series and the sweep table with correct quoting,
+//!   so that pandas and spreadsheets read them as-is;
+//! - `serde_json` writes the `--format json` outputs;
+//! - `toml` edits a config's document tree key by key for `tripod sweep`
+//!   (each combination is then validated again by `tripod-config`);
+//! - `rayon` runs the sweep's combinations in parallel, `indicatif` shows
+//!   its progress.
+//!
+//! Nothing here panics on user input: every failure is an [`AppError`] with
+//! its exit code (docs/cli.md).
 
 mod error;
 mod kin;
 mod output;
 mod report;
 mod simulate;
+mod sweep;
+mod urdf;
 
 pub use error::{AppError, exit};
-pub use simulate::{SimOptions, Summary, simulate};
+pub use simulate::{MAX_SAMPLES, SimOptions, Summary, simulate};
+pub use sweep::{MAX_COMBINATIONS, MAX_SWEEP_SAMPLES};
+pub use urdf::{DEFAULT_EFFORT, DEFAULT_VELOCITY, urdf};
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -32,6 +43,16 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// How a command prints its answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Format {
+    /// Text for a person.
+    #[default]
+    Text,
+    /// One JSON document with a `schema` field (docs/cli.md).
+    Json,
 }
 
 /// The commands.
@@ -68,11 +89,17 @@ pub enum Command {
             requires = "leg"
         )]
         foot: Option<Vec<f64>>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t)]
+        format: Format,
     },
     /// Validate a config, print what it describes, and check the whole gait.
     Check {
         /// Robot config (TOML); default: the embedded paper robot.
         config: Option<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t)]
+        format: Format,
     },
     /// Simulate the climbing gait and write the time series (CSV) and a summary.
     Simulate {
@@ -84,6 +111,9 @@ pub enum Command {
         /// How to run.
         #[command(flatten)]
         run: RunArgs,
+        /// Format of the summary on stdout (the CSV is the same either way).
+        #[arg(long, value_enum, default_value_t)]
+        format: Format,
     },
     /// Torque statistics per leg and joint (min, max, RMS of every component,
     /// peak power, energy), beside the paper's reported ranges. Writes nothing.
@@ -93,6 +123,62 @@ pub enum Command {
         /// How to run.
         #[command(flatten)]
         run: RunArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t)]
+        format: Format,
+    },
+    /// Export the robot for other tools.
+    Export {
+        /// What to export.
+        #[command(subcommand)]
+        what: Export,
+    },
+    /// Simulate every combination of a grid of config values (in parallel) and
+    /// write one CSV row per combination: feasible or why not, and per joint
+    /// the peak and RMS torque, peak speed and peak power.
+    Sweep {
+        /// Robot config (TOML) the grid starts from; default: the embedded paper robot.
+        config: Option<PathBuf>,
+        /// A numeric config key by its dotted path and its values:
+        /// KEY=START:STOP:STEPS (STEPS evenly spaced values, both ends
+        /// included) or KEY=V1,V2,...; array elements are 1-based, e.g.
+        /// legs[1].mount_deg, start.cg[2]. Repeat for a grid over several keys.
+        #[arg(long = "set", value_name = "KEY=START:STOP:STEPS", required = true)]
+        set: Vec<String>,
+        /// The CSV to write (atomically).
+        #[arg(short = 'o', long = "out", default_value = "results/sweep.csv")]
+        out: PathBuf,
+        /// Sample rate of each simulation, Hz (1 to 100000).
+        #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+        rate: f64,
+        /// Number of locomotion cycles of each simulation (1 to 10000).
+        #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+        cycles: usize,
+        /// Overrides of the config's modes, for every combination.
+        #[command(flatten)]
+        overrides: Overrides,
+    },
+}
+
+/// The formats `tripod export` writes.
+#[derive(Debug, Subcommand)]
+pub enum Export {
+    /// The robot as URDF (trunk, three legs of two revolute joints, the
+    /// rigid-body model's masses and inertias, joint limits; docs/urdf.md).
+    Urdf {
+        /// Robot config (TOML); default: the embedded paper robot.
+        config: Option<PathBuf>,
+        /// The file to write (atomically); default: stdout.
+        #[arg(short = 'o', long = "out")]
+        out: Option<PathBuf>,
+        /// Every joint's effort limit, N m (URDF requires one; default: a
+        /// 9 g micro servo's stall torque).
+        #[arg(long, default_value_t = DEFAULT_EFFORT, allow_negative_numbers = true)]
+        effort: f64,
+        /// Every joint's velocity limit, rad/s (URDF requires one; default:
+        /// a 9 g micro servo's 0.1 s per 60 deg).
+        #[arg(long, default_value_t = DEFAULT_VELOCITY, allow_negative_numbers = true)]
+        velocity: f64,
     },
 }
 
@@ -100,11 +186,20 @@ pub enum Command {
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
     /// Sample rate, Hz (1 to 100000).
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
     pub rate: f64,
     /// Number of locomotion cycles (1 to 10000).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub cycles: usize,
+    /// Overrides of the config's modes.
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// Command-line overrides of the config's gait mode, torque model and
+/// foot-reaction rule.
+#[derive(Debug, Clone, clap::Args)]
+pub struct Overrides {
     /// Gait mode, overriding the config's gait.mode.
     #[arg(long, value_parser = ["paper", "fixed-feet"])]
     pub mode: Option<String>,
@@ -116,16 +211,24 @@ pub struct RunArgs {
     pub reactions: Option<String>,
 }
 
-impl RunArgs {
+impl Overrides {
     /// Applies the overrides to `cfg`.
     fn apply(&self, cfg: &mut RobotConfig) {
         use tripod_dynamics::{FootReactions, Model};
         use tripod_gait::GaitMode;
         if let Some(m) = &self.mode {
-            cfg.gait.mode = if m == "paper" { GaitMode::Paper } else { GaitMode::FixedFeet };
+            cfg.gait.mode = if m == "paper" {
+                GaitMode::Paper
+            } else {
+                GaitMode::FixedFeet
+            };
         }
         if let Some(m) = &self.model {
-            cfg.dynamics.model = if m == "paper" { Model::Paper } else { Model::RigidBody };
+            cfg.dynamics.model = if m == "paper" {
+                Model::Paper
+            } else {
+                Model::RigidBody
+            };
         }
         if let Some(r) = &self.reactions {
             cfg.dynamics.reactions = match r.as_str() {
@@ -137,49 +240,103 @@ impl RunArgs {
     }
 }
 
-/// Parses `args` (the first is the program name) and runs the command.
+/// Parses `args` (the first is the program name), runs the command and
+/// prints its answer on stdout.
 ///
 /// Returns the error to report; `--help` and `--version` print and return
-/// `Ok`.
+/// `Ok`. Never panics on any arguments or any input file.
 pub fn run<I, T>(args: I) -> Result<(), AppError>
 where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let cli = match Cli::try_parse_from(args) {
-        Ok(cli) => cli,
-        Err(e) => {
-            if e.use_stderr() {
-                return Err(AppError::Usage(e.render().to_string()));
-            }
-            let _ = e.print();
-            return Ok(());
-        }
+    run_with(args, &mut std::io::stdout().lock())
+}
+
+/// [`run`], with the answer (what the binary prints on stdout) written to
+/// `out` instead. Files (`--out`, `-o`) are written as with [`run`].
+pub fn run_with<I, T>(args: I, out: &mut dyn std::io::Write) -> Result<(), AppError>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let text = match Cli::try_parse_from(args) {
+        Ok(cli) => execute(cli.command)?,
+        Err(e) if e.use_stderr() => return Err(AppError::Usage(e.render().to_string())),
+        Err(e) => e.render().to_string(),
     };
-    match cli.command {
+    output::emit(out, &text)
+}
+
+/// Runs one command and returns what it prints.
+fn execute(command: Command) -> Result<String, AppError> {
+    match command {
         Command::Fk {
             config,
             leg,
             joints,
         } => kin::fk(&load(config)?, leg, joints.as_deref()),
-        Command::Ik { config, leg, foot } => kin::ik(&load(config)?, leg, foot.as_deref()),
-        Command::Check { config } => kin::check(&load(config)?),
-        Command::Simulate { config, out, run } => {
+        Command::Ik {
+            config,
+            leg,
+            foot,
+            format,
+        } => kin::ik(&load(config)?, leg, foot.as_deref(), format),
+        Command::Check { config, format } => kin::check(&load(config)?, format),
+        Command::Simulate {
+            config,
+            out,
+            run,
+            format,
+        } => {
             let mut cfg = load(config)?;
-            run.apply(&mut cfg);
-            let opts = SimOptions { out: Some(out), rate: run.rate, cycles: run.cycles };
+            run.overrides.apply(&mut cfg);
+            let opts = SimOptions {
+                out: Some(out),
+                rate: run.rate,
+                cycles: run.cycles,
+            };
             let summary = simulate(&cfg, &opts)?;
-            print!("{}", summary.render());
-            Ok(())
+            match format {
+                Format::Text => Ok(summary.render()),
+                Format::Json => output::json(&summary.json()),
+            }
         }
-        Command::Report { config, run } => {
+        Command::Report {
+            config,
+            run,
+            format,
+        } => {
             let mut cfg = load(config)?;
-            run.apply(&mut cfg);
-            let opts = SimOptions { out: None, rate: run.rate, cycles: run.cycles };
+            run.overrides.apply(&mut cfg);
+            let opts = SimOptions {
+                out: None,
+                rate: run.rate,
+                cycles: run.cycles,
+            };
             let summary = simulate(&cfg, &opts)?;
-            print!("{}", report::render(&summary));
-            Ok(())
+            match format {
+                Format::Text => Ok(report::render(&summary)),
+                Format::Json => output::json(&report::json(&summary)),
+            }
         }
+        Command::Export {
+            what:
+                Export::Urdf {
+                    config,
+                    out,
+                    effort,
+                    velocity,
+                },
+        } => urdf::export(&load(config)?, out.as_deref(), effort, velocity),
+        Command::Sweep {
+            config,
+            set,
+            out,
+            rate,
+            cycles,
+            overrides,
+        } => sweep::sweep(config.as_deref(), &set, &out, rate, cycles, &overrides),
     }
 }
 

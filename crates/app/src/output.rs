@@ -84,3 +84,38 @@ pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<(), AppError> {
         .map_err(|c| AtomicFile::error(&f, c))?;
     f.commit()
 }
+
+/// Writes a command's answer to `out` (stdout for the binary); a closed or
+/// failing stdout (`tripod ... | head`) is an [`AppError::Output`] naming
+/// `<stdout>`, never a panic as `print!` would give.
+pub fn emit(out: &mut dyn Write, text: &str) -> Result<(), AppError> {
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|cause| AppError::Output {
+            path: PathBuf::from("<stdout>"),
+            cause,
+        })
+}
+
+/// `value` as pretty-printed JSON and a newline.
+pub fn json<T: serde::Serialize>(value: &T) -> Result<String, AppError> {
+    let mut text = serde_json::to_string_pretty(value).map_err(|e| AppError::Output {
+        path: PathBuf::from("<stdout>"),
+        cause: std::io::Error::other(e),
+    })?;
+    text.push('\n');
+    Ok(text)
+}
+
+/// A number as text that reads back to the same `f64`: the shortest
+/// round-trip decimal, in exponent form below 1e-4 or from 1e15 on (so that
+/// 1e-300 is not 300 zeros).
+pub fn num(x: f64) -> String {
+    if x == 0.0 {
+        "0".to_string()
+    } else if (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}

@@ -1,6 +1,7 @@
 //! `tripod report`: the numbers a motor is chosen by.
 
 use crate::simulate::{COMPONENTS, Summary};
+use serde::Serialize;
 use std::fmt::Write as _;
 use tripod_sim::{ComponentStats, JointStats};
 
@@ -8,7 +9,14 @@ use tripod_sim::{ComponentStats, JointStats};
 pub const PAPER_RANGES: [(f64, f64); 2] = [(-0.004, 0.00585), (-0.00003, 0.00007)];
 
 fn component(j: &JointStats, k: usize) -> &ComponentStats {
-    [&j.inertial, &j.coriolis, &j.gravity, &j.body, &j.foot, &j.total][k]
+    [
+        &j.inertial,
+        &j.coriolis,
+        &j.gravity,
+        &j.body,
+        &j.foot,
+        &j.total,
+    ][k]
 }
 
 /// The report as text.
@@ -19,8 +27,14 @@ pub fn render(s: &Summary) -> String {
         "{} ({}): {} gait, {} model, {} foot reactions, {} cycle(s) at {} Hz",
         s.robot, s.source, s.mode, s.model, s.reactions, s.cycles, s.rate
     );
-    let _ = writeln!(out, "\ntorque per leg and joint, N m (joint 1 = hip theta2, joint 2 = knee theta3):");
-    let _ = writeln!(out, "  leg joint component          min          max          rms");
+    let _ = writeln!(
+        out,
+        "\ntorque per leg and joint, N m (joint 1 = hip theta2, joint 2 = knee theta3):"
+    );
+    let _ = writeln!(
+        out,
+        "  leg joint component          min          max          rms"
+    );
     for l in 0..3 {
         for j in 0..2 {
             let st = &s.stats.joints[l][j];
@@ -40,8 +54,14 @@ pub fn render(s: &Summary) -> String {
         }
     }
     let cycles = s.cycles as f64;
-    let _ = writeln!(out, "\nper joint: peak speed, peak |power|, energy per cycle (|P| and positive work):");
-    let _ = writeln!(out, "  leg joint  speed rad/s     power W  |P| J/cycle  work J/cycle");
+    let _ = writeln!(
+        out,
+        "\nper joint: peak speed, peak |power|, energy per cycle (|P| and positive work):"
+    );
+    let _ = writeln!(
+        out,
+        "  leg joint  speed rad/s     power W  |P| J/cycle  work J/cycle"
+    );
     for l in 0..3 {
         for j in 0..2 {
             let st = &s.stats.joints[l][j];
@@ -57,13 +77,189 @@ pub fn render(s: &Summary) -> String {
             );
         }
     }
-    let _ = writeln!(out, "\npeak foot force per leg, N: {:.4} {:.4} {:.4}", s.stats.peak_foot_force[0], s.stats.peak_foot_force[1], s.stats.peak_foot_force[2]);
-    let _ = writeln!(out, "\nthe paper's reported ranges (Section 6) beside this run's, all legs, N m:");
-    for j in 0..2 {
-        let lo = (0..3).map(|l| s.stats.joints[l][j].total.min).fold(f64::INFINITY, f64::min);
-        let hi = (0..3).map(|l| s.stats.joints[l][j].total.max).fold(f64::NEG_INFINITY, f64::max);
-        let (plo, phi) = PAPER_RANGES[j];
-        let _ = writeln!(out, "  joint {}: paper {:+.5} to {:+.5}   tripod {:+.5} to {:+.5}", j + 1, plo, phi, lo, hi);
+    let _ = writeln!(
+        out,
+        "\npeak foot force per leg, N: {:.4} {:.4} {:.4}",
+        s.stats.peak_foot_force[0], s.stats.peak_foot_force[1], s.stats.peak_foot_force[2]
+    );
+    let _ = writeln!(
+        out,
+        "\nthe paper's reported ranges (Section 6) beside this run's, all legs, N m:"
+    );
+    for (j, &(plo, phi)) in PAPER_RANGES.iter().enumerate() {
+        let (lo, hi) = total_range(s, j);
+        let _ = writeln!(
+            out,
+            "  joint {}: paper {:+.5} to {:+.5}   tripod {:+.5} to {:+.5}",
+            j + 1,
+            plo,
+            phi,
+            lo,
+            hi
+        );
     }
     out
+}
+
+/// `tripod report --format json` (schema `tripod.report.v1`, docs/cli.md).
+#[derive(Debug, Serialize)]
+pub struct ReportJson<'a> {
+    /// `"tripod.report.v1"`.
+    pub schema: &'static str,
+    /// The config's name.
+    pub robot: &'a str,
+    /// The config's source.
+    pub source: &'a str,
+    /// Gait mode.
+    pub mode: &'a str,
+    /// Torque model.
+    pub model: &'a str,
+    /// Foot-reaction rule.
+    pub foot_reactions: &'a str,
+    /// Cycles run.
+    pub cycles: usize,
+    /// Sample rate, Hz.
+    pub rate_hz: f64,
+    /// Samples taken.
+    pub samples: usize,
+    /// Per leg and joint, leg-major.
+    pub joints: Vec<ReportJointJson>,
+    /// Largest |foot force| per leg, N (JSON key `peak_foot_force_N`).
+    #[serde(rename = "peak_foot_force_N")]
+    pub peak_foot_force_n: [f64; 3],
+    /// The paper's ranges beside this run's, per joint (JSON key `paper_ranges_Nm`).
+    #[serde(rename = "paper_ranges_Nm")]
+    pub paper_ranges_nm: Vec<RangeJson>,
+}
+
+/// Min, max and RMS of one torque component, N m.
+#[derive(Debug, Serialize)]
+pub struct MinMaxRms {
+    /// Smallest value.
+    pub min: f64,
+    /// Largest value.
+    pub max: f64,
+    /// Root mean square over the samples.
+    pub rms: f64,
+}
+
+/// The torque components of one joint, N m.
+#[derive(Debug, Serialize)]
+pub struct ComponentsJson {
+    /// `M q''`.
+    pub inertial: MinMaxRms,
+    /// Coriolis and centrifugal.
+    pub coriolis: MinMaxRms,
+    /// Gravity.
+    pub gravity: MinMaxRms,
+    /// Body acceleration.
+    pub body: MinMaxRms,
+    /// Foot reactions.
+    pub foot: MinMaxRms,
+    /// The motor's total.
+    pub total: MinMaxRms,
+}
+
+/// One joint of `tripod.report.v1`.
+#[derive(Debug, Serialize)]
+pub struct ReportJointJson {
+    /// Leg, 1-based.
+    pub leg: usize,
+    /// Joint, 1 (hip, theta2) or 2 (knee, theta3).
+    pub joint: usize,
+    /// The torque components (JSON key `torque_Nm`).
+    #[serde(rename = "torque_Nm")]
+    pub torque_nm: ComponentsJson,
+    /// Largest |speed|, rad/s.
+    pub peak_speed_rad_s: f64,
+    /// Largest |tau q'|, W (JSON key `peak_power_W`).
+    #[serde(rename = "peak_power_W")]
+    pub peak_power_w: f64,
+    /// Integral of |tau q'| per cycle, J (JSON key `energy_abs_J_per_cycle`).
+    #[serde(rename = "energy_abs_J_per_cycle")]
+    pub energy_abs_j_per_cycle: f64,
+    /// Positive work per cycle, J (JSON key `work_J_per_cycle`).
+    #[serde(rename = "work_J_per_cycle")]
+    pub work_j_per_cycle: f64,
+}
+
+/// The paper's and this run's total-torque range of one joint over all legs, N m.
+#[derive(Debug, Serialize)]
+pub struct RangeJson {
+    /// Joint, 1 or 2.
+    pub joint: usize,
+    /// The paper's `[min, max]` (Section 6).
+    pub paper: [f64; 2],
+    /// This run's `[min, max]`.
+    pub tripod: [f64; 2],
+}
+
+fn mmr(c: &ComponentStats) -> MinMaxRms {
+    MinMaxRms {
+        min: c.min,
+        max: c.max,
+        rms: c.rms(),
+    }
+}
+
+/// The report as `tripod.report.v1` JSON.
+pub fn json(s: &Summary) -> ReportJson<'_> {
+    let cycles = s.cycles as f64;
+    let mut joints = Vec::with_capacity(6);
+    for l in 0..3 {
+        for j in 0..2 {
+            let st = &s.stats.joints[l][j];
+            joints.push(ReportJointJson {
+                leg: l + 1,
+                joint: j + 1,
+                torque_nm: ComponentsJson {
+                    inertial: mmr(&st.inertial),
+                    coriolis: mmr(&st.coriolis),
+                    gravity: mmr(&st.gravity),
+                    body: mmr(&st.body),
+                    foot: mmr(&st.foot),
+                    total: mmr(&st.total),
+                },
+                peak_speed_rad_s: st.peak_speed,
+                peak_power_w: st.peak_power,
+                energy_abs_j_per_cycle: st.energy_abs / cycles,
+                work_j_per_cycle: st.energy_positive / cycles,
+            });
+        }
+    }
+    let paper_ranges_nm = (0..2)
+        .map(|j| {
+            let (lo, hi) = total_range(s, j);
+            RangeJson {
+                joint: j + 1,
+                paper: [PAPER_RANGES[j].0, PAPER_RANGES[j].1],
+                tripod: [lo, hi],
+            }
+        })
+        .collect();
+    ReportJson {
+        schema: "tripod.report.v1",
+        robot: &s.robot,
+        source: &s.source,
+        mode: s.mode,
+        model: s.model,
+        foot_reactions: s.reactions,
+        cycles: s.cycles,
+        rate_hz: s.rate,
+        samples: s.samples,
+        joints,
+        peak_foot_force_n: s.stats.peak_foot_force,
+        paper_ranges_nm,
+    }
+}
+
+/// This run's total-torque range of joint `j` over all legs, N m.
+fn total_range(s: &Summary, j: usize) -> (f64, f64) {
+    let lo = (0..3)
+        .map(|l| s.stats.joints[l][j].total.min)
+        .fold(f64::INFINITY, f64::min);
+    let hi = (0..3)
+        .map(|l| s.stats.joints[l][j].total.max)
+        .fold(f64::NEG_INFINITY, f64::max);
+    (lo, hi)
 }

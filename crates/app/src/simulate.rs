@@ -3,6 +3,7 @@
 
 use crate::AppError;
 use crate::output::AtomicFile;
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -67,7 +68,136 @@ pub(crate) fn reactions_name(r: tripod_dynamics::FootReactions) -> &'static str 
     }
 }
 
+/// `tripod simulate --format json` (schema `tripod.simulate.v1`, docs/cli.md).
+#[derive(Debug, Serialize)]
+pub struct SimulateJson<'a> {
+    /// `"tripod.simulate.v1"`.
+    pub schema: &'static str,
+    /// The config's name.
+    pub robot: &'a str,
+    /// The config's source.
+    pub source: &'a str,
+    /// Gait mode.
+    pub mode: &'a str,
+    /// Torque model.
+    pub model: &'a str,
+    /// Foot-reaction rule.
+    pub foot_reactions: &'a str,
+    /// Cycles run.
+    pub cycles: usize,
+    /// Sample rate, Hz.
+    pub rate_hz: Real,
+    /// Samples taken.
+    pub samples: usize,
+    /// The CSV written.
+    pub csv: Option<String>,
+    /// Per leg and joint, leg-major.
+    pub joints: Vec<SimJointJson>,
+    /// Per leg.
+    pub slide_m: Vec<SlideJson>,
+    /// Wall time of the run, s.
+    pub run_time_s: Real,
+}
+
+/// A value in swing and in support.
+#[derive(Debug, Serialize)]
+pub struct PhasePair {
+    /// While the leg swings.
+    pub swing: Real,
+    /// While the leg supports.
+    pub support: Real,
+}
+
+/// One joint of `tripod.simulate.v1`.
+#[derive(Debug, Serialize)]
+pub struct SimJointJson {
+    /// Leg, 1-based.
+    pub leg: usize,
+    /// Joint, 1 (hip, theta2) or 2 (knee, theta3).
+    pub joint: usize,
+    /// Largest |joint speed|, rad/s.
+    pub peak_speed_rad_s: PhasePair,
+    /// Largest |joint acceleration|, rad/s^2.
+    pub peak_acc_rad_s2: PhasePair,
+    /// Total joint torque, N m (JSON key `torque_Nm`).
+    #[serde(rename = "torque_Nm")]
+    pub torque_nm: TorqueSummaryJson,
+}
+
+/// Total torque of one joint over a run, N m.
+#[derive(Debug, Serialize)]
+pub struct TorqueSummaryJson {
+    /// Smallest value.
+    pub min: Real,
+    /// Largest value.
+    pub max: Real,
+    /// Largest |value| while the leg swings.
+    pub peak_swing: Real,
+    /// Largest |value| while the leg supports.
+    pub peak_support: Real,
+}
+
+/// One leg's support-foot slide, m.
+#[derive(Debug, Serialize)]
+pub struct SlideJson {
+    /// Leg, 1-based.
+    pub leg: usize,
+    /// Largest distance of the support foot from its contact point in this run's mode.
+    pub this_mode: Real,
+    /// The same in `paper` mode at the same rate.
+    pub paper_mode: Real,
+}
+
 impl Summary {
+    /// The summary as `tripod.simulate.v1` JSON.
+    pub fn json(&self) -> SimulateJson<'_> {
+        let mut joints = Vec::with_capacity(6);
+        for l in 0..3 {
+            for j in 0..2 {
+                let st = &self.stats.joints[l][j];
+                joints.push(SimJointJson {
+                    leg: l + 1,
+                    joint: j + 1,
+                    peak_speed_rad_s: PhasePair {
+                        swing: st.peak_speed_phase[0],
+                        support: st.peak_speed_phase[1],
+                    },
+                    peak_acc_rad_s2: PhasePair {
+                        swing: st.peak_acc_phase[0],
+                        support: st.peak_acc_phase[1],
+                    },
+                    torque_nm: TorqueSummaryJson {
+                        min: st.total.min,
+                        max: st.total.max,
+                        peak_swing: st.total_swing.peak(),
+                        peak_support: st.total_support.peak(),
+                    },
+                });
+            }
+        }
+        SimulateJson {
+            schema: "tripod.simulate.v1",
+            robot: &self.robot,
+            source: &self.source,
+            mode: self.mode,
+            model: self.model,
+            foot_reactions: self.reactions,
+            cycles: self.cycles,
+            rate_hz: self.rate,
+            samples: self.samples,
+            csv: self.csv.as_ref().map(|p| p.display().to_string()),
+            joints,
+            slide_m: (0..3)
+                .map(|l| SlideJson {
+                    leg: l + 1,
+                    this_mode: self.stats.slide[l],
+                    paper_mode: self.slide_paper[l],
+                })
+                .collect(),
+            run_time_s: self.seconds,
+        }
+    }
+
     /// The summary as text for the terminal (what `tripod simulate` prints).
     pub fn render(&self) -> String {
         let mut s = String::new();
@@ -79,8 +209,14 @@ impl Summary {
         if let Some(csv) = &self.csv {
             let _ = writeln!(s, "wrote {}", csv.display());
         }
-        let _ = writeln!(s, "peak joint speed (rad/s) and acceleration (rad/s^2), swing vs support:");
-        let _ = writeln!(s, "  leg joint   swing speed   swing acc  support speed  support acc");
+        let _ = writeln!(
+            s,
+            "peak joint speed (rad/s) and acceleration (rad/s^2), swing vs support:"
+        );
+        let _ = writeln!(
+            s,
+            "  leg joint   swing speed   swing acc  support speed  support acc"
+        );
         for l in 0..3 {
             for j in 0..2 {
                 let st = &self.stats.joints[l][j];
@@ -96,8 +232,14 @@ impl Summary {
                 );
             }
         }
-        let _ = writeln!(s, "joint torque (N m): range over the run, peak |total| in swing vs support:");
-        let _ = writeln!(s, "  leg joint          min          max   swing peak support peak");
+        let _ = writeln!(
+            s,
+            "joint torque (N m): range over the run, peak |total| in swing vs support:"
+        );
+        let _ = writeln!(
+            s,
+            "  leg joint          min          max   swing peak support peak"
+        );
         for l in 0..3 {
             for j in 0..2 {
                 let st = &self.stats.joints[l][j];
@@ -113,7 +255,10 @@ impl Summary {
                 );
             }
         }
-        let _ = writeln!(s, "support-foot slide (largest distance from its contact point, m):");
+        let _ = writeln!(
+            s,
+            "support-foot slide (largest distance from its contact point, m):"
+        );
         for l in 0..3 {
             if self.mode == "paper" {
                 let _ = writeln!(s, "  leg {}: paper: {:.3e}", l + 1, self.stats.slide[l]);
@@ -134,11 +279,24 @@ impl Summary {
 }
 
 fn gait_err(cfg: &RobotConfig) -> impl Fn(tripod_gait::Error) -> AppError + '_ {
-    move |cause| AppError::Gait { config: cfg.source.clone(), cause }
+    move |cause| AppError::Gait {
+        config: cfg.source.clone(),
+        cause,
+    }
 }
 
 fn sim_err(cfg: &RobotConfig) -> impl Fn(tripod_sim::Error) -> AppError + '_ {
-    move |cause| AppError::Sim { config: cfg.source.clone(), cause }
+    move |cause| match cause {
+        // A gait failure inside the tick reads as one from the gait itself.
+        tripod_sim::Error::Gait(cause) => AppError::Gait {
+            config: cfg.source.clone(),
+            cause,
+        },
+        cause => AppError::Sim {
+            config: cfg.source.clone(),
+            cause,
+        },
+    }
 }
 
 /// The torque components, in CSV column order.
@@ -146,10 +304,18 @@ pub const COMPONENTS: [&str; 6] = ["inertial", "coriolis", "gravity", "body", "f
 
 /// The column names of the CSV, with units.
 pub fn columns() -> Vec<String> {
-    let mut c: Vec<String> = ["t_s", "cycle", "stage", "swing_leg", "body_x_m", "body_y_m", "body_z_m"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut c: Vec<String> = [
+        "t_s",
+        "cycle",
+        "stage",
+        "swing_leg",
+        "body_x_m",
+        "body_y_m",
+        "body_z_m",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     for l in 1..=3 {
         for name in [
             "phase",
@@ -202,12 +368,26 @@ fn push_row(row: &mut Vec<String>, tick: &Tick, slides: &[Real; 3]) {
         for v in [st.q[0], st.q[1], st.qd[0], st.qd[1], st.qdd[0], st.qdd[1]] {
             row.push(format!("{v:.9e}"));
         }
-        for v in [st.foot_world.x, st.foot_world.y, st.foot_world.z, st.foot_body.x, st.foot_body.y, slides[i]] {
+        for v in [
+            st.foot_world.x,
+            st.foot_world.y,
+            st.foot_world.z,
+            st.foot_body.x,
+            st.foot_body.y,
+            slides[i],
+        ] {
             row.push(format!("{v:.9e}"));
         }
         let p = &tick.torques.legs[i];
         for j in 0..2 {
-            for v in [p.inertial[j], p.coriolis[j], p.gravity[j], p.body[j], p.foot[j], p.total[j]] {
+            for v in [
+                p.inertial[j],
+                p.coriolis[j],
+                p.gravity[j],
+                p.body[j],
+                p.foot[j],
+                p.total[j],
+            ] {
                 row.push(format!("{v:.9e}"));
             }
         }
@@ -222,7 +402,10 @@ pub(crate) fn check_options(rate: Real, cycles: usize) -> Result<(), AppError> {
     if !(rate.is_finite() && (1.0..=100_000.0).contains(&rate)) {
         return Err(AppError::Argument {
             arg: "--rate",
-            message: format!("{rate} Hz is out of range (allowed: 1 to 100000 Hz)"),
+            message: format!(
+                "{} Hz is out of range (allowed: 1 to 100000 Hz)",
+                crate::output::num(rate)
+            ),
         });
     }
     if !(1..=10_000).contains(&cycles) {
@@ -234,14 +417,59 @@ pub(crate) fn check_options(rate: Real, cycles: usize) -> Result<(), AppError> {
     Ok(())
 }
 
+/// The most samples one run takes (`rate x cycles x gait.cycle_time`, plus
+/// one): 10^7, e.g. 1 kHz over 1666 cycles of 6 s. More would take minutes
+/// to hours and, with a CSV, gigabytes per million rows' worth of 1.3 kB.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// Formats a sample count that may be astronomically large.
+pub(crate) fn count(n: Real) -> String {
+    if n < 1e15 {
+        format!("{n:.0}")
+    } else {
+        format!("{n:.3e}")
+    }
+}
+
+/// Checks that a run of `cfg` at `rate` Hz over `cycles` cycles stays within
+/// [`MAX_SAMPLES`], before anything is planned.
+pub(crate) fn check_size(cfg: &RobotConfig, rate: Real, cycles: usize) -> Result<(), AppError> {
+    let n = (cfg.gait.cycle_time * cycles as Real * rate).ceil() + 1.0;
+    if n.is_finite() && n <= MAX_SAMPLES as Real {
+        return Ok(());
+    }
+    Err(AppError::Argument {
+        arg: "--rate, --cycles",
+        message: format!(
+            "{} Hz over {cycles} cycle(s) of gait.cycle_time = {} s is {} samples (allowed: up to {MAX_SAMPLES} per run; lower --rate or --cycles)",
+            crate::output::num(rate),
+            crate::output::num(cfg.gait.cycle_time),
+            count(n)
+        ),
+    })
+}
+
 /// Runs the simulation; with an output folder, streams `simulation.csv` into it.
+///
+/// Fails before writing anything on a bad rate or cycle count, a run larger
+/// than [`MAX_SAMPLES`], or a gait that cannot be planned; a failure during
+/// the run leaves any earlier `simulation.csv` as it was.
 pub fn simulate(cfg: &RobotConfig, opts: &SimOptions) -> Result<Summary, AppError> {
     let started = Instant::now();
     check_options(opts.rate, opts.cycles)?;
-    let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, opts.cycles).map_err(sim_err(cfg))?;
+    check_size(cfg, opts.rate, opts.cycles)?;
+    let ctrl = Controller::new(
+        &cfg.robot,
+        &cfg.gait,
+        &cfg.start,
+        &cfg.dynamics,
+        opts.cycles,
+    )
+    .map_err(sim_err(cfg))?;
     let mut paper_params = cfg.gait.clone();
     paper_params.mode = GaitMode::Paper;
-    let paper = Gait::new(&cfg.robot, &paper_params, &cfg.start, opts.cycles).map_err(gait_err(cfg))?;
+    let paper =
+        Gait::new(&cfg.robot, &paper_params, &cfg.start, opts.cycles).map_err(gait_err(cfg))?;
     let n = ctrl.tick_count(opts.rate).map_err(sim_err(cfg))?;
 
     let mut file = match &opts.out {
@@ -267,7 +495,9 @@ pub fn simulate(cfg: &RobotConfig, opts: &SimOptions) -> Result<Summary, AppErro
     for k in 0..n {
         let t = ctrl.tick_time(k, opts.rate);
         tripod_sim::tick(&ctrl, &mut data, t, &mut tick).map_err(sim_err(cfg))?;
-        ctrl.gait().check_sample(&tick.gait).map_err(gait_err(cfg))?;
+        ctrl.gait()
+            .check_sample(&tick.gait)
+            .map_err(gait_err(cfg))?;
         stats.add(&tick);
         let mut slides = [0.0; 3];
         for (i, sl) in slides.iter_mut().enumerate() {
@@ -289,7 +519,10 @@ pub fn simulate(cfg: &RobotConfig, opts: &SimOptions) -> Result<Summary, AppErro
         slide_paper = stats.slide;
     }
     if let Some(w) = csv.as_mut() {
-        w.flush().map_err(|c| AppError::Output { path: path.clone().unwrap_or_default(), cause: c })?;
+        w.flush().map_err(|c| AppError::Output {
+            path: path.clone().unwrap_or_default(),
+            cause: c,
+        })?;
     }
     drop(csv);
     if let Some(f) = file.take() {

@@ -1,0 +1,665 @@
+//! `tripod sweep`: a grid of config values, every combination simulated in
+//! parallel, one CSV row per combination.
+//!
+//! Each combination edits the config's TOML document tree (`toml::Table`)
+//! at the swept keys and hands the text back to `tripod_config::parse`, so
+//! that every combination is validated exactly as a config file would be: a
+//! value out of range, a foot out of reach or an infeasible gait is a row
+//! with `feasible = false` and the reason, never a crash.
+
+use crate::output::{AtomicFile, num};
+use crate::simulate::{MAX_SAMPLES, check_options, count, simulate};
+use crate::{AppError, Overrides, SimOptions};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::io::IsTerminal as _;
+use std::path::Path;
+use std::time::Instant;
+use toml::{Table, Value};
+use tripod_geometry::Real;
+use tripod_sim::Stats;
+
+/// The most combinations one sweep takes.
+pub const MAX_COMBINATIONS: usize = 100_000;
+
+/// The most samples one sweep takes over all its combinations (about a
+/// minute or two on two cores in a release build).
+pub const MAX_SWEEP_SAMPLES: usize = 100_000_000;
+
+const SET: &str = "--set";
+
+/// One step of a dotted key path.
+#[derive(Debug, Clone, PartialEq)]
+enum Seg {
+    /// A table key.
+    Key(String),
+    /// An array element, 0-based (written 1-based).
+    Index(usize),
+}
+
+/// One swept key and its values.
+#[derive(Debug, Clone)]
+struct Axis {
+    key: String,
+    path: Vec<Seg>,
+    values: Vec<Real>,
+}
+
+fn arg_err(message: String) -> AppError {
+    AppError::Argument { arg: SET, message }
+}
+
+/// Parses `legs[1].mount_deg` into its steps.
+fn parse_path(key: &str) -> Result<Vec<Seg>, String> {
+    let mut path = Vec::new();
+    if key.is_empty() {
+        return Err("the key is empty".into());
+    }
+    for part in key.split('.') {
+        let (name, mut rest) = match part.find('[') {
+            Some(at) => part.split_at(at),
+            None => (part, ""),
+        };
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
+            return Err(format!(
+                "`{part}` is not a key name (letters, digits, `_`, `-`, then optional [N])"
+            ));
+        }
+        path.push(Seg::Key(name.to_string()));
+        while !rest.is_empty() {
+            let close = rest
+                .find(']')
+                .ok_or_else(|| format!("`{part}`: `[` without `]`"))?;
+            let index = rest.get(1..close).unwrap_or("");
+            let n: usize = index.parse().ok().filter(|&n| n >= 1).ok_or_else(|| {
+                format!("`{part}`: `[{index}]` is not an index (1, 2, ...; indices are 1-based)")
+            })?;
+            path.push(Seg::Index(n - 1));
+            rest = &rest[close + 1..];
+            if !rest.is_empty() && !rest.starts_with('[') {
+                return Err(format!("`{part}`: unexpected `{rest}` after `]`"));
+            }
+        }
+    }
+    Ok(path)
+}
+
+fn number(text: &str, what: &str) -> Result<Real, String> {
+    let t = text.trim();
+    match t.parse::<Real>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(format!("{what} `{t}` is not finite")),
+        Err(_) => Err(format!("{what} `{t}` is not a number")),
+    }
+}
+
+/// Rounds away the last bits of interpolation noise (0.05000000000000001 -> 0.05).
+fn tidy(x: Real) -> Real {
+    format!("{x:.12e}").parse().unwrap_or(x)
+}
+
+/// Parses `KEY=START:STOP:STEPS` or `KEY=V1,V2,...`.
+fn parse_axis(spec: &str) -> Result<Axis, AppError> {
+    let (key, values) = spec.split_once('=').ok_or_else(|| {
+        arg_err(format!(
+            "`{spec}` is not KEY=START:STOP:STEPS or KEY=V1,V2,..."
+        ))
+    })?;
+    let key = key.trim();
+    let path = parse_path(key).map_err(|m| arg_err(format!("`{spec}`: {m}")))?;
+    let bad = |m: String| arg_err(format!("`{spec}`: {m}"));
+    let values = if values.contains(':') {
+        let parts: Vec<&str> = values.split(':').collect();
+        let [start, stop, steps] = parts[..] else {
+            return Err(bad("a range is START:STOP:STEPS".into()));
+        };
+        let start = number(start, "START").map_err(bad)?;
+        let stop = number(stop, "STOP").map_err(bad)?;
+        let steps: usize = steps
+            .trim()
+            .parse()
+            .ok()
+            .filter(|n| (1..=MAX_COMBINATIONS).contains(n))
+            .ok_or_else(|| {
+                bad(format!(
+                    "STEPS `{}` is out of range (allowed: 1 to {MAX_COMBINATIONS})",
+                    steps.trim()
+                ))
+            })?;
+        if steps == 1 {
+            if start != stop {
+                return Err(bad(
+                    "STEPS = 1 takes one value: START must equal STOP".into()
+                ));
+            }
+            vec![start]
+        } else {
+            let last = (steps - 1) as Real;
+            let v: Vec<Real> = (0..steps)
+                .map(|k| match k {
+                    0 => start,
+                    k if k == steps - 1 => stop,
+                    k => tidy(start + (stop - start) * (k as Real / last)),
+                })
+                .collect();
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(bad("the values overflow".into()));
+            }
+            v
+        }
+    } else {
+        values
+            .split(',')
+            .map(|t| number(t, "value"))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(bad)?
+    };
+    Ok(Axis {
+        key: key.to_string(),
+        path,
+        values,
+    })
+}
+
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::String(_) => "a string",
+        Value::Integer(_) => "an integer",
+        Value::Float(_) => "a number",
+        Value::Boolean(_) => "a boolean",
+        Value::Datetime(_) => "a date",
+        Value::Array(_) => "an array",
+        Value::Table(_) => "a table",
+    }
+}
+
+/// Sets the number at `path` in `doc` to `x`. The key must hold a number,
+/// or be absent from a table that exists (an optional key such as
+/// `link1.inertia`); an integer stays an integer when `x` is whole.
+fn set(doc: &mut Table, path: &[Seg], x: Real) -> Result<(), String> {
+    let Some((Seg::Key(first), rest)) = path.split_first() else {
+        return Err("the key must start with a name".into());
+    };
+    if rest.is_empty() && !doc.contains_key(first.as_str()) {
+        doc.insert(first.clone(), Value::Float(x));
+        return Ok(());
+    }
+    let mut cur = doc
+        .get_mut(first.as_str())
+        .ok_or_else(|| format!("the config has no `{first}`"))?;
+    let mut at = first.clone();
+    for (k, seg) in rest.iter().enumerate() {
+        let last = k + 1 == rest.len();
+        cur = match (seg, cur) {
+            (Seg::Key(name), Value::Table(t)) => {
+                if last && !t.contains_key(name.as_str()) {
+                    t.insert(name.clone(), Value::Float(x));
+                    return Ok(());
+                }
+                at = format!("{at}.{name}");
+                t.get_mut(name.as_str())
+                    .ok_or_else(|| format!("the config has no `{at}`"))?
+            }
+            (Seg::Index(i), Value::Array(a)) => {
+                let len = a.len();
+                at = format!("{at}[{}]", i + 1);
+                a.get_mut(*i).ok_or_else(|| {
+                    format!("`{at}` does not exist (the array has {len} elements)")
+                })?
+            }
+            (Seg::Key(name), v) => {
+                return Err(format!("`{at}` is {}, not a table with `{name}`", kind(v)));
+            }
+            (Seg::Index(_), v) => return Err(format!("`{at}` is {}, not an array", kind(v))),
+        };
+    }
+    match cur {
+        Value::Integer(_) if x.fract() == 0.0 && x.abs() < 9.0e15 => {
+            *cur = Value::Integer(x as i64)
+        }
+        Value::Integer(_) | Value::Float(_) => *cur = Value::Float(x),
+        v => return Err(format!("`{at}` is {}, not a number", kind(v))),
+    }
+    Ok(())
+}
+
+/// Why a combination failed, without the file and line (they would point
+/// into the edited document, not the user's file).
+fn config_reason(e: &tripod_config::Error) -> String {
+    use tripod_config::Error as E;
+    match e {
+        E::Parse { message, .. } => message.clone(),
+        E::Value {
+            key,
+            value,
+            allowed,
+            ..
+        } => format!("{key} = {value} is out of range (allowed: {allowed})"),
+        E::Infeasible { key, cause, .. } => format!("{key}: {cause}"),
+        e => e.to_string(),
+    }
+}
+
+fn sim_reason(e: &AppError) -> String {
+    match e {
+        AppError::Gait { cause, .. } => format!("gait: {cause}"),
+        AppError::Sim { cause, .. } => format!("simulation: {cause}"),
+        AppError::Kinematics { cause, .. } => format!("kinematics: {cause}"),
+        AppError::Argument { arg, message } => format!("limit: {arg}: {message}"),
+        e => e.message(),
+    }
+}
+
+/// The combination number `c` as one index per axis, the last axis fastest.
+fn indices(axes: &[Axis], mut c: usize) -> Vec<usize> {
+    let mut idx = vec![0; axes.len()];
+    for (a, axis) in axes.iter().enumerate().rev() {
+        idx[a] = c % axis.values.len();
+        c /= axis.values.len();
+    }
+    idx
+}
+
+struct Job<'a> {
+    base: &'a Table,
+    axes: &'a [Axis],
+    source: String,
+    rate: Real,
+    cycles: usize,
+    overrides: &'a Overrides,
+}
+
+impl Job<'_> {
+    fn values(&self, c: usize) -> Vec<Real> {
+        indices(self.axes, c)
+            .iter()
+            .zip(self.axes)
+            .map(|(&i, a)| a.values[i])
+            .collect()
+    }
+
+    fn config(&self, values: &[Real]) -> Result<tripod_config::RobotConfig, String> {
+        let mut doc = self.base.clone();
+        for (a, &x) in self.axes.iter().zip(values) {
+            set(&mut doc, &a.path, x).map_err(|m| format!("{}: {m}", a.key))?;
+        }
+        let text = toml::to_string(&doc).map_err(|e| format!("config: {e}"))?;
+        let mut cfg = tripod_config::parse(&self.source, &text)
+            .map_err(|e| format!("config: {}", config_reason(&e)))?;
+        self.overrides.apply(&mut cfg);
+        Ok(cfg)
+    }
+
+    fn evaluate(&self, c: usize) -> Result<Stats, String> {
+        let cfg = self.config(&self.values(c))?;
+        let opts = SimOptions {
+            out: None,
+            rate: self.rate,
+            cycles: self.cycles,
+        };
+        simulate(&cfg, &opts)
+            .map(|s| s.stats)
+            .map_err(|e| sim_reason(&e))
+    }
+}
+
+/// The CSV header.
+fn header(axes: &[Axis]) -> Vec<String> {
+    let mut h: Vec<String> = axes.iter().map(|a| a.key.clone()).collect();
+    h.push("feasible".into());
+    h.push("reason".into());
+    h.push("tau1_peak_max_Nm".into());
+    h.push("tau2_peak_max_Nm".into());
+    for l in 1..=3 {
+        for j in 1..=2 {
+            h.push(format!("leg{l}_tau{j}_peak_Nm"));
+            h.push(format!("leg{l}_tau{j}_rms_Nm"));
+            h.push(format!("leg{l}_qd{j}_peak_rad_s"));
+            h.push(format!("leg{l}_power{j}_peak_W"));
+        }
+    }
+    h
+}
+
+/// The largest peak |total torque| of joint `j` over the three legs, N m.
+fn worst(stats: &Stats, j: usize) -> Real {
+    (0..3)
+        .map(|l| stats.joints[l][j].total.peak())
+        .fold(0.0, Real::max)
+}
+
+fn row(values: &[Real], outcome: &Result<Stats, String>) -> Vec<String> {
+    let mut r: Vec<String> = values.iter().map(|&v| num(v)).collect();
+    match outcome {
+        Ok(st) => {
+            r.push("true".into());
+            r.push(String::new());
+            r.push(format!("{:.9e}", worst(st, 0)));
+            r.push(format!("{:.9e}", worst(st, 1)));
+            for l in 0..3 {
+                for j in 0..2 {
+                    let s = &st.joints[l][j];
+                    for v in [s.total.peak(), s.total.rms(), s.peak_speed, s.peak_power] {
+                        r.push(format!("{v:.9e}"));
+                    }
+                }
+            }
+        }
+        Err(reason) => {
+            r.push("false".into());
+            r.push(reason.clone());
+            r.extend(std::iter::repeat_n(String::new(), 2 + 3 * 2 * 4));
+        }
+    }
+    r
+}
+
+fn read_text(path: Option<&Path>) -> Result<(String, String), AppError> {
+    match path {
+        None => Ok((
+            tripod_config::PAPER_ROBOT_NAME.to_string(),
+            tripod_config::PAPER_ROBOT_TOML.to_string(),
+        )),
+        Some(p) => {
+            let file = p.display().to_string();
+            let text = std::fs::read_to_string(p).map_err(|source| {
+                AppError::Config(tripod_config::Error::Io {
+                    file: file.clone(),
+                    source,
+                })
+            })?;
+            Ok((file, text))
+        }
+    }
+}
+
+/// `tripod sweep`.
+pub(crate) fn sweep(
+    config: Option<&Path>,
+    specs: &[String],
+    out: &Path,
+    rate: Real,
+    cycles: usize,
+    overrides: &Overrides,
+) -> Result<String, AppError> {
+    let started = Instant::now();
+    check_options(rate, cycles)?;
+    // The base config must be valid on its own (exit 3 otherwise).
+    let base_cfg = tripod_config::load_or_default(config)?;
+    let (file, text) = read_text(config)?;
+    let base: Table = text.parse().map_err(|_| {
+        AppError::Config(tripod_config::Error::Parse {
+            file: file.clone(),
+            line: 1,
+            column: 1,
+            message: "not a TOML table".into(),
+        })
+    })?;
+
+    let axes = specs
+        .iter()
+        .map(|s| parse_axis(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (k, a) in axes.iter().enumerate() {
+        if axes[..k].iter().any(|b| b.path == a.path) {
+            return Err(arg_err(format!("`{}` is set twice", a.key)));
+        }
+    }
+    let combos = axes
+        .iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()).filter(|&n| n <= MAX_COMBINATIONS))
+        .ok_or_else(|| {
+            let sizes: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+            arg_err(format!(
+                "the grid of {} values is more than {MAX_COMBINATIONS} combinations (allowed: up to {MAX_COMBINATIONS})",
+                sizes.join(" x ")
+            ))
+        })?;
+
+    let source = format!("<sweep of {file}>");
+    // Each key must exist (or be an optional key of a table that does) and
+    // hold a number the config accepts: set alone to its first value, the
+    // document must still parse (a range error is fine: that is a row).
+    for a in &axes {
+        let mut doc = base.clone();
+        set(&mut doc, &a.path, a.values[0]).map_err(|m| arg_err(format!("`{}`: {m}", a.key)))?;
+        let text = toml::to_string(&doc).map_err(|e| arg_err(format!("`{}`: {e}", a.key)))?;
+        if let Err(e @ tripod_config::Error::Parse { .. }) = tripod_config::parse(&source, &text) {
+            return Err(arg_err(format!(
+                "`{}`: the config does not take it: {}",
+                a.key,
+                config_reason(&e)
+            )));
+        }
+    }
+
+    // The work: every combination's samples, before running any.
+    let cycle_axis = axes
+        .iter()
+        .position(|a| a.path == [Seg::Key("gait".into()), Seg::Key("cycle_time".into())]);
+    let samples: Real = (0..combos)
+        .map(|c| {
+            let t = match cycle_axis {
+                Some(a) => axes[a].values[indices(&axes, c)[a]],
+                None => base_cfg.gait.cycle_time,
+            };
+            let n = (t * cycles as Real * rate).ceil() + 1.0;
+            if n > 0.0 && n <= MAX_SAMPLES as Real {
+                n
+            } else {
+                0.0
+            }
+        })
+        .sum();
+    if samples > MAX_SWEEP_SAMPLES as Real {
+        return Err(AppError::Argument {
+            arg: "--set, --rate, --cycles",
+            message: format!(
+                "{combos} combinations at {} Hz over {cycles} cycle(s) are {} samples (allowed: up to {MAX_SWEEP_SAMPLES} per sweep; fewer values, or a lower --rate or --cycles)",
+                num(rate),
+                count(samples)
+            ),
+        });
+    }
+
+    // Fail on an unwritable output before the work, not after it.
+    if out.is_dir() {
+        return Err(AppError::Output {
+            path: out.to_path_buf(),
+            cause: std::io::Error::new(std::io::ErrorKind::IsADirectory, "is a folder"),
+        });
+    }
+    let mut file_out = AtomicFile::create(out)?;
+    let job = Job {
+        base: &base,
+        axes: &axes,
+        source,
+        rate,
+        cycles,
+        overrides,
+    };
+    let target = if std::io::stderr().is_terminal() {
+        ProgressDrawTarget::stderr()
+    } else {
+        ProgressDrawTarget::hidden()
+    };
+    let bar = ProgressBar::with_draw_target(Some(combos as u64), target);
+    if let Ok(style) =
+        ProgressStyle::with_template("sweep {bar:40} {pos}/{len} combinations, ETA {eta}")
+    {
+        bar.set_style(style);
+    }
+    let outcomes: Vec<Result<Stats, String>> = (0..combos)
+        .into_par_iter()
+        .map(|c| {
+            let r = job.evaluate(c);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    bar.finish_and_clear();
+
+    let path = out.to_path_buf();
+    let csv_err = |e: csv::Error| AppError::Output {
+        path: path.clone(),
+        cause: std::io::Error::other(e.to_string()),
+    };
+    {
+        let mut w = csv::Writer::from_writer(file_out.writer());
+        w.write_record(header(&axes)).map_err(csv_err)?;
+        for (c, o) in outcomes.iter().enumerate() {
+            w.write_record(row(&job.values(c), o)).map_err(csv_err)?;
+        }
+        w.flush().map_err(|cause| AppError::Output {
+            path: path.clone(),
+            cause,
+        })?;
+    }
+    file_out.commit()?;
+
+    Ok(summary(
+        &job,
+        &outcomes,
+        out,
+        started.elapsed().as_secs_f64(),
+    ))
+}
+
+fn summary(job: &Job<'_>, outcomes: &[Result<Stats, String>], out: &Path, seconds: Real) -> String {
+    let feasible = outcomes.iter().filter(|o| o.is_ok()).count();
+    let mut s = String::new();
+    let keys: Vec<String> = job
+        .axes
+        .iter()
+        .map(|a| format!("{} ({} values)", a.key, a.values.len()))
+        .collect();
+    let _ = writeln!(
+        s,
+        "sweep of {}: {} combination(s) at {} Hz, {} cycle(s) each: {} feasible, {} infeasible, in {:.1} s",
+        keys.join(" x "),
+        outcomes.len(),
+        job.rate,
+        job.cycles,
+        feasible,
+        outcomes.len() - feasible,
+        seconds
+    );
+    let _ = writeln!(s, "wrote {}", out.display());
+    let at = |c: usize| {
+        job.axes
+            .iter()
+            .zip(job.values(c))
+            .map(|(a, v)| format!("{} = {}", a.key, num(v)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if feasible == 0 {
+        if let Some(Err(reason)) = outcomes.first() {
+            let _ = writeln!(s, "no feasible combination; the first fails with: {reason}");
+        }
+        return s;
+    }
+    for j in 0..2 {
+        let best = outcomes
+            .iter()
+            .enumerate()
+            .filter_map(|(c, o)| o.as_ref().ok().map(|st| (c, worst(st, j))))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((c, v)) = best {
+            let _ = writeln!(
+                s,
+                "lowest peak |tau{}| over the three legs: {v:.4e} N m at {}",
+                j + 1,
+                at(c)
+            );
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_parse_with_one_based_indices() {
+        assert_eq!(
+            parse_path("legs[2].foot[1]").unwrap(),
+            vec![
+                Seg::Key("legs".into()),
+                Seg::Index(1),
+                Seg::Key("foot".into()),
+                Seg::Index(0)
+            ]
+        );
+        for bad in [
+            "",
+            "a..b",
+            "legs[0].x",
+            "legs[x]",
+            "legs[1",
+            "legs[1]x",
+            "a b",
+        ] {
+            assert!(parse_path(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn ranges_include_both_ends_without_rounding_noise() {
+        let a = parse_axis("link2.length=0.04:0.08:5").unwrap();
+        assert_eq!(a.values, vec![0.04, 0.05, 0.06, 0.07, 0.08]);
+        let a = parse_axis("trunk.mass=0.1,0.2").unwrap();
+        assert_eq!(a.values, vec![0.1, 0.2]);
+        for bad in [
+            "x",
+            "x=1:2",
+            "x=1:2:0",
+            "x=nan:1:2",
+            "x=1:inf:2",
+            "x=1:2:1",
+            "x=1,,2",
+            "x=1:2:3:4",
+        ] {
+            assert!(parse_axis(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn set_edits_numbers_and_refuses_anything_else() {
+        let mut doc: Table = tripod_config::PAPER_ROBOT_TOML.parse().unwrap();
+        set(&mut doc, &parse_path("legs[3].foot[2]").unwrap(), -0.2).unwrap();
+        assert_eq!(doc["legs"][2]["foot"][1].as_float(), Some(-0.2));
+        set(&mut doc, &parse_path("link1.inertia").unwrap(), 1e-7).unwrap();
+        assert_eq!(doc["link1"]["inertia"].as_float(), Some(1e-7));
+        set(&mut doc, &parse_path("gait.swing_order[1]").unwrap(), 2.0).unwrap();
+        assert_eq!(doc["gait"]["swing_order"][0].as_integer(), Some(2));
+        for bad in [
+            "name",
+            "gait.mode",
+            "legs[4].foot",
+            "legs.foot",
+            "nothing.here",
+            "trunk.side[1]",
+        ] {
+            assert!(
+                set(&mut doc, &parse_path(bad).unwrap(), 1.0).is_err(),
+                "{bad}"
+            );
+        }
+    }
+
+    #[test]
+    fn combinations_vary_the_last_key_fastest() {
+        let axes = vec![parse_axis("a=1,2").unwrap(), parse_axis("b=1,2,3").unwrap()];
+        assert_eq!(indices(&axes, 0), vec![0, 0]);
+        assert_eq!(indices(&axes, 1), vec![0, 1]);
+        assert_eq!(indices(&axes, 3), vec![1, 0]);
+        assert_eq!(indices(&axes, 5), vec![1, 2]);
+    }
+}

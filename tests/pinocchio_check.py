@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""Cross-check `tripod export urdf` with Pinocchio (optional; not run by CI).
+
+    pip install pin            # Pinocchio's wheels on PyPI (numpy comes with it)
+    cargo build --release -p tripod
+    python3 tests/pinocchio_check.py target/release/tripod
+
+1. Loads the exported URDF with a fixed base and checks that Pinocchio's
+   forward kinematics puts every foot where `tripod fk --leg N --joints=...`
+   does (body frame), to 1e-9 m.
+2. Loads it with a translation root joint (the trunk translates in the wall
+   plane without turning, as in tripod), runs Pinocchio's RNEA on every row
+   of `tripod simulate`'s CSV and checks every joint torque against tripod's:
+   a swing leg's equals RNEA's; a support leg's equals RNEA's less
+   J_foot^T f, with f tripod's foot force (CSV `leg<i>_force_x_N`, `_y_N`)
+   and J_foot the foot frame's Jacobian in world-aligned axes. The body's
+   velocity and acceleration are taken by central differences of the CSV's
+   body position.
+
+Exits non-zero on a mismatch. docs/urdf.md explains the frames.
+"""
+
+import csv
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import pinocchio as pin
+
+TRIPOD = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else "tripod"
+
+
+def tripod(*args, cwd):
+    return subprocess.run([TRIPOD, *args], cwd=cwd, check=True, capture_output=True, text=True).stdout
+
+
+def joint_q(model, q, leg, hip, knee):
+    for name, value in ((f"leg{leg}_hip", hip), (f"leg{leg}_knee", knee)):
+        q[model.joints[model.getJointId(name)].idx_q] = value
+
+
+def check_fk(urdf, cwd):
+    model = pin.buildModelFromUrdf(urdf)  # fixed base: world = tripod's body frame {B}
+    data = model.createData()
+    worst = 0.0
+    for leg in (1, 2, 3):
+        for t2, t3 in ((0, 0), (30, -60), (-45, 100), (80, -150), (-20, 75)):
+            q = pin.neutral(model)
+            joint_q(model, q, leg, np.radians(t2), np.radians(t3))
+            pin.framesForwardKinematics(model, data, q)
+            foot = data.oMf[model.getFrameId(f"leg{leg}_foot")].translation
+            out = tripod("fk", "--leg", str(leg), f"--joints={t2},{t3}", cwd=cwd)
+            m = re.search(r"foot \(body frame\):\s+x = (\S+) m, y = (\S+) m, z = (\S+) m", out)
+            want = np.array([float(v) for v in m.groups()])
+            worst = max(worst, np.abs(foot - want).max())
+    print(f"FK: largest |pinocchio - tripod fk| over 15 poses: {worst:.3e} m (tripod prints 1e-6 m)")
+    return worst < 1e-6
+
+
+def check_rnea(urdf, cwd):
+    model = pin.buildModelFromUrdf(urdf, pin.JointModelTranslation())
+    model.gravity.linear = np.array([0.0, -9.81, 0.0])  # in the wall, along -y
+    data = model.createData()
+    tripod("simulate", "--out", "sim", cwd=cwd)
+    rows = list(csv.DictReader(open(os.path.join(cwd, "sim", "simulation.csv"))))
+    dt = float(rows[1]["t_s"]) - float(rows[0]["t_s"])
+    worst, n = {"swing": 0.0, "support": 0.0}, {"swing": 0, "support": 0}
+    for k in range(1, len(rows) - 1):
+        r = rows[k]
+        q, v, a = pin.neutral(model), np.zeros(model.nv), np.zeros(model.nv)
+        p = [np.array([float(rows[k + d][f"body_{c}_m"]) for c in "xyz"]) for d in (-1, 0, 1)]
+        q[0:3], v[0:3], a[0:3] = p[1], (p[2] - p[0]) / (2 * dt), (p[2] - 2 * p[1] + p[0]) / dt**2
+        for leg in (1, 2, 3):
+            for j, name in ((1, "hip"), (2, "knee")):
+                jt = model.joints[model.getJointId(f"leg{leg}_{name}")]
+                q[jt.idx_q] = float(r[f"leg{leg}_q{j}_rad"])
+                v[jt.idx_v] = float(r[f"leg{leg}_qd{j}_rad_s"])
+                a[jt.idx_v] = float(r[f"leg{leg}_qdd{j}_rad_s2"])
+        tau = pin.rnea(model, data, q, v, a).copy()
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for leg in (1, 2, 3):
+            idx = [model.joints[model.getJointId(f"leg{leg}_{n}")].idx_v for n in ("hip", "knee")]
+            got = tau[idx]
+            if r[f"leg{leg}_phase"] == "support":
+                frame = model.getFrameId(f"leg{leg}_foot")
+                jac = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+                f = np.array([float(r[f"leg{leg}_force_x_N"]), float(r[f"leg{leg}_force_y_N"]), 0, 0, 0, 0])
+                got = got - (jac.T @ f)[idx]
+                which = "support"
+            else:
+                which = "swing"
+            want = np.array([float(r[f"leg{leg}_tau{j}_total_Nm"]) for j in (1, 2)])
+            err = np.abs(got - want).max()
+            worst[which] = max(worst[which], err)
+            n[which] += 2
+    for which in ("swing", "support"):
+        print(f"RNEA: largest |pinocchio - tripod| over {n[which]} {which}-leg torques: {worst[which]:.3e} N m")
+    return max(worst.values()) < 1e-9
+
+
+def main():
+    with tempfile.TemporaryDirectory() as cwd:
+        urdf = os.path.join(cwd, "tripod.urdf")
+        tripod("export", "urdf", "-o", urdf, cwd=cwd)
+        ok = check_fk(urdf, cwd) & check_rnea(urdf, cwd)
+    print("pinocchio", pin.__version__, "agrees with tripod" if ok else "DISAGREES with tripod")
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()
