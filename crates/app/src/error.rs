@@ -13,7 +13,7 @@ pub mod exit {
     /// The robot cannot do what was asked (a foot out of reach, a joint past
     /// its limit, legs overlapping, a singular pose) at some leg and time.
     pub const INFEASIBLE: u8 = 4;
-    /// An output could not be written.
+    /// An output could not be written (or a picture drawn).
     pub const OUTPUT: u8 = 5;
 }
 
@@ -59,6 +59,12 @@ pub enum AppError {
         /// What failed.
         cause: tripod_kinematics::Error,
     },
+    /// The pictures could not be drawn or written (names the file).
+    #[error("pictures: {cause}")]
+    Plot {
+        /// What failed.
+        cause: tripod_plot::Error,
+    },
     /// An output could not be written.
     #[error("{}: cannot write: {cause}", path.display())]
     Output {
@@ -78,7 +84,7 @@ impl AppError {
             AppError::Gait { .. } | AppError::Sim { .. } | AppError::Kinematics { .. } => {
                 exit::INFEASIBLE
             }
-            AppError::Output { .. } => exit::OUTPUT,
+            AppError::Output { .. } | AppError::Plot { .. } => exit::OUTPUT,
         }
     }
 

@@ -18,13 +18,14 @@
 mod error;
 mod kin;
 mod output;
+mod pictures;
 mod report;
 mod simulate;
 mod sweep;
 mod urdf;
 
 pub use error::{AppError, exit};
-pub use simulate::{MAX_SAMPLES, SimOptions, Summary, simulate};
+pub use simulate::{MAX_SAMPLES, SimOptions, Summary, columns, simulate};
 pub use sweep::{MAX_COMBINATIONS, MAX_SWEEP_SAMPLES};
 pub use urdf::{DEFAULT_EFFORT, DEFAULT_VELOCITY, urdf};
 
@@ -101,13 +102,17 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t)]
         format: Format,
     },
-    /// Simulate the climbing gait and write the time series (CSV) and a summary.
+    /// Simulate the climbing gait; write the time series (CSV), the pictures
+    /// and report.html, and print a summary.
     Simulate {
         /// Robot config (TOML); default: the embedded paper robot.
         config: Option<PathBuf>,
         /// Output folder.
         #[arg(long, default_value = "results")]
         out: PathBuf,
+        /// Write only the CSV, no pictures or report.html.
+        #[arg(long)]
+        no_plots: bool,
         /// How to run.
         #[command(flatten)]
         run: RunArgs,
@@ -126,6 +131,17 @@ pub enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t)]
         format: Format,
+    },
+    /// Draw the pictures and report.html of an existing run (DIR/simulation.csv).
+    Plot {
+        /// The folder of a `tripod simulate` run.
+        dir: PathBuf,
+        /// The robot config of that run; default: the embedded paper robot.
+        config: Option<PathBuf>,
+        /// How the run was made (for the report's parameters): the same
+        /// --mode, --model and --reactions as the simulate command.
+        #[command(flatten)]
+        overrides: Overrides,
     },
     /// Export the robot for other tools.
     Export {
@@ -286,21 +302,42 @@ fn execute(command: Command) -> Result<String, AppError> {
         Command::Simulate {
             config,
             out,
+            no_plots,
             run,
             format,
         } => {
             let mut cfg = load(config)?;
             run.overrides.apply(&mut cfg);
             let opts = SimOptions {
-                out: Some(out),
+                out: Some(out.clone()),
                 rate: run.rate,
                 cycles: run.cycles,
             };
             let summary = simulate(&cfg, &opts)?;
+            let pictures = if no_plots {
+                None
+            } else {
+                Some(pictures::write(&cfg, &out, summary.samples)?)
+            };
             match format {
-                Format::Text => Ok(summary.render()),
+                Format::Text => {
+                    let mut text = summary.render();
+                    if let Some(p) = pictures {
+                        text.push_str(&p.render());
+                    }
+                    Ok(text)
+                }
                 Format::Json => output::json(&summary.json()),
             }
+        }
+        Command::Plot {
+            dir,
+            config,
+            overrides,
+        } => {
+            let mut cfg = load(config)?;
+            overrides.apply(&mut cfg);
+            Ok(pictures::plot_dir(&cfg, &dir)?.render())
         }
         Command::Report {
             config,

@@ -3,8 +3,10 @@
 
 use crate::AppError;
 use crate::output::AtomicFile;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 use std::fmt::Write as _;
+use std::io::IsTerminal as _;
 use std::path::PathBuf;
 use std::time::Instant;
 use tripod_config::RobotConfig;
@@ -353,20 +355,27 @@ fn slide_of(gait: &Gait, s: &GaitSample, i: usize) -> Result<Real, tripod_gait::
     }
 }
 
-fn push_row(row: &mut Vec<String>, tick: &Tick, slides: &[Real; 3]) {
+/// Writes one CSV row. Numbers are written in their shortest form that
+/// reads back to the same `f64` (`ryu`), with no allocation per field.
+fn write_row<W: std::io::Write>(
+    w: &mut csv::Writer<W>,
+    tick: &Tick,
+    slides: &[Real; 3],
+) -> csv::Result<()> {
+    let mut buf = ryu::Buffer::new();
+    let mut num = |w: &mut csv::Writer<W>, v: Real| w.write_field(buf.format(v));
     let s = &tick.gait;
-    row.clear();
-    row.push(format!("{:.6}", s.t));
-    row.push((s.cycle + 1).to_string());
-    row.push((s.stage + 1).to_string());
-    row.push((s.swing_leg + 1).to_string());
+    num(w, s.t)?;
+    for k in [s.cycle + 1, s.stage + 1, s.swing_leg + 1] {
+        w.write_field(k.to_string())?;
+    }
     for v in [s.body.x, s.body.y, s.body.z] {
-        row.push(format!("{v:.9}"));
+        num(w, v)?;
     }
     for (i, st) in s.legs.iter().enumerate() {
-        row.push(st.phase.name().to_string());
+        w.write_field(st.phase.name())?;
         for v in [st.q[0], st.q[1], st.qd[0], st.qd[1], st.qdd[0], st.qdd[1]] {
-            row.push(format!("{v:.9e}"));
+            num(w, v)?;
         }
         for v in [
             st.foot_world.x,
@@ -376,7 +385,7 @@ fn push_row(row: &mut Vec<String>, tick: &Tick, slides: &[Real; 3]) {
             st.foot_body.y,
             slides[i],
         ] {
-            row.push(format!("{v:.9e}"));
+            num(w, v)?;
         }
         let p = &tick.torques.legs[i];
         for j in 0..2 {
@@ -388,14 +397,18 @@ fn push_row(row: &mut Vec<String>, tick: &Tick, slides: &[Real; 3]) {
                 p.foot[j],
                 p.total[j],
             ] {
-                row.push(format!("{v:.9e}"));
+                num(w, v)?;
             }
         }
         let f = tick.torques.feet[i];
-        row.push(format!("{:.9e}", f.x));
-        row.push(format!("{:.9e}", f.y));
+        num(w, f.x)?;
+        num(w, f.y)?;
     }
+    w.write_record(None::<&[u8]>)
 }
+
+/// Runs of at least this many samples show a progress bar (on a terminal).
+pub const PROGRESS_SAMPLES: usize = 200_000;
 
 /// Checks the run options.
 pub(crate) fn check_options(rate: Real, cycles: usize) -> Result<(), AppError> {
@@ -491,7 +504,18 @@ pub fn simulate(cfg: &RobotConfig, opts: &SimOptions) -> Result<Summary, AppErro
     let mut data = TickData::new(&ctrl);
     let mut tick = Tick::default();
     let mut sp = GaitSample::default();
-    let mut row: Vec<String> = Vec::with_capacity(128);
+    // A progress bar for runs long enough to need one, on a terminal only.
+    let bar = if n >= PROGRESS_SAMPLES && std::io::stderr().is_terminal() {
+        let bar = ProgressBar::with_draw_target(Some(n as u64), ProgressDrawTarget::stderr());
+        if let Ok(style) =
+            ProgressStyle::with_template("simulate {bar:40} {pos}/{len} samples, ETA {eta}")
+        {
+            bar.set_style(style);
+        }
+        Some(bar)
+    } else {
+        None
+    };
     for k in 0..n {
         let t = ctrl.tick_time(k, opts.rate);
         tripod_sim::tick(&ctrl, &mut data, t, &mut tick).map_err(sim_err(cfg))?;
@@ -511,9 +535,16 @@ pub fn simulate(cfg: &RobotConfig, opts: &SimOptions) -> Result<Summary, AppErro
             }
         }
         if let Some(w) = csv.as_mut() {
-            push_row(&mut row, &tick, &slides);
-            w.write_record(&row).map_err(csv_err)?;
+            write_row(w, &tick, &slides).map_err(csv_err)?;
         }
+        if let Some(bar) = &bar
+            && k % 4096 == 0
+        {
+            bar.set_position(k as u64);
+        }
+    }
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
     }
     if cfg.gait.mode == GaitMode::Paper {
         slide_paper = stats.slide;
