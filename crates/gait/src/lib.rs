@@ -199,6 +199,9 @@ pub struct GaitSample {
     pub legs: [LegState; 3],
 }
 
+/// The most steps [`Gait::check`] takes, so that a check always ends.
+pub const MAX_CHECK_STEPS: Real = 1e9;
+
 /// A planned gait over a whole number of cycles.
 #[derive(Debug, Clone)]
 pub struct Gait {
@@ -528,7 +531,15 @@ impl Gait {
                 allowed: "> 0 s",
             });
         }
-        let n = (self.duration() / dt).ceil() as usize;
+        let steps = (self.duration() / dt).ceil();
+        if !(steps <= MAX_CHECK_STEPS) {
+            return Err(Error::Parameter {
+                name: "dt",
+                value: dt,
+                allowed: "at most 1e9 steps over the motion (duration / dt)",
+            });
+        }
+        let n = steps as usize;
         let mut s = GaitSample::default();
         for k in 0..=n {
             let t = (k as Real * dt).min(self.duration());

@@ -199,7 +199,10 @@ fn link_directions_in_a_sample_match_its_joint_angles() {
             let s = sample(&g, k as Real * 0.1 + 0.013);
             for (i, st) in s.legs.iter().enumerate() {
                 let p = cfg.robot.legs()[i].pose(st.q);
-                assert!((p.link1 - st.link1).norm() < 1e-12 && (p.link2 - st.link2).norm() < 1e-12, "{mode:?}");
+                assert!(
+                    (p.link1 - st.link1).norm() < 1e-12 && (p.link2 - st.link2).norm() < 1e-12,
+                    "{mode:?}"
+                );
             }
         }
     }
@@ -323,6 +326,16 @@ fn bad_parameters_are_rejected_with_the_allowed_range() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("cycles"), "{e}");
+}
+
+#[test]
+fn a_check_with_too_many_steps_is_refused_at_once() {
+    let cfg = paper_robot();
+    let g = gait(&cfg, GaitMode::FixedFeet, 1);
+    for dt in [1e-12, 0.0, -1.0, Real::NAN] {
+        let e = g.check(dt).unwrap_err().to_string();
+        assert!(e.contains("dt = ") && e.contains("allowed"), "{e}");
+    }
 }
 
 #[test]
