@@ -24,7 +24,9 @@ use tripod_sim::{Controller, Tick, TickData, run, tick};
 
 /// 64 times spread over the cycle by a fixed low-discrepancy sequence.
 fn times(duration: Real) -> Vec<Real> {
-    (0..64).map(|k| ((k as Real * 0.618_033_988_749_895) % 1.0) * duration).collect()
+    (0..64)
+        .map(|k| ((k as Real * 0.618_033_988_749_895) % 1.0) * duration)
+        .collect()
 }
 
 fn controller(cfg: &RobotConfig, reactions: FootReactions) -> Controller {
@@ -42,7 +44,11 @@ fn leg1_states(ctrl: &Controller) -> Vec<JointState> {
         .map(|t| {
             tick(ctrl, &mut data, t, &mut out).unwrap();
             let s = out.gait.legs[0];
-            JointState { q: s.q, qd: s.qd, qdd: s.qdd }
+            JointState {
+                q: s.q,
+                qd: s.qd,
+                qdd: s.qdd,
+            }
         })
         .collect()
 }
@@ -72,7 +78,13 @@ fn bench_leg(c: &mut Criterion) {
     grp.bench_function("torque decomposition", |b| {
         b.iter(|| {
             k = (k + 1) % states.len();
-            black_box(dynamics.torques(Model::RigidBody, black_box(&states[k]), Vec2::zeros(), g, Vec2::new(0.1, 0.3)))
+            black_box(dynamics.torques(
+                Model::RigidBody,
+                black_box(&states[k]),
+                Vec2::zeros(),
+                g,
+                Vec2::new(0.1, 0.3),
+            ))
         })
     });
     grp.finish();
@@ -82,7 +94,10 @@ fn bench_tick(c: &mut Criterion) {
     let cfg = paper_robot();
     let ts = times(6.0);
     let mut grp = c.benchmark_group("tick");
-    for (name, rule) in [("fixed-feet min-norm", FootReactions::MinNorm), ("fixed-feet min-torque", FootReactions::MinTorque)] {
+    for (name, rule) in [
+        ("fixed-feet min-norm", FootReactions::MinNorm),
+        ("fixed-feet min-torque", FootReactions::MinTorque),
+    ] {
         let ctrl = controller(&cfg, rule);
         let mut data = TickData::new(&ctrl);
         let mut out = Tick::default();
@@ -131,7 +146,13 @@ fn bench_rnea(c: &mut Criterion) {
     grp.bench_function("closed form", |b| {
         b.iter(|| {
             k = (k + 1) % states.len();
-            black_box(dynamics.torques(Model::RigidBody, black_box(&states[k]), Vec2::zeros(), g, Vec2::zeros()))
+            black_box(dynamics.torques(
+                Model::RigidBody,
+                black_box(&states[k]),
+                Vec2::zeros(),
+                g,
+                Vec2::zeros(),
+            ))
         })
     });
     grp.bench_function("generic rnea", |b| {
@@ -146,26 +167,39 @@ fn bench_rnea(c: &mut Criterion) {
 }
 
 /// The transcendental calls a fixed-feet tick cannot avoid: per leg, the
-/// hip-to-foot distance and the knee's sine (two square roots) and the two
-/// joint angles it must output (two atan2); everything else (link directions,
-/// Jacobians, torques, foot forces) is algebra on those.
+/// knee's sine from its cosine (one square root) and the two joint angles it
+/// must output (two atan2). Everything else (the cosine of the knee from the
+/// squared hip-to-foot distance, the link directions, Jacobians, torques,
+/// foot forces) is algebra, which is how `Leg::ik_pose` and the tick do it.
 fn bench_floor(c: &mut Criterion) {
     let cfg = paper_robot();
     let ctrl = controller(&cfg, FootReactions::MinNorm);
     let states = leg1_states(&ctrl);
     let inputs: Vec<[Real; 6]> = states
         .iter()
-        .map(|s| [s.q[0].cos() * 0.07, s.q[0].sin() * 0.07, s.q[1].cos(), s.q[1].sin(), 0.03 + s.q[0].abs() * 1e-3, 0.5 + s.q[1].abs()])
+        .map(|s| {
+            [
+                s.q[0].cos() * 0.07,
+                s.q[0].sin() * 0.07,
+                s.q[1].cos(),
+                s.q[1].sin(),
+                0.03 + s.q[0].abs() * 1e-3,
+                0.5 + s.q[1].abs(),
+            ]
+        })
         .collect();
     let mut grp = c.benchmark_group("floor");
     let mut k = 0;
-    grp.bench_function("3 legs x (2 sqrt + 2 atan2)", |b| {
+    grp.bench_function("3 legs x (1 sqrt + 2 atan2)", |b| {
         b.iter(|| {
             let mut acc = 0.0;
             for _leg in 0..3 {
                 k = (k + 1) % inputs.len();
                 let x = black_box(inputs[k]);
-                acc += (x[0] * x[0] + x[1] * x[1]).sqrt() + (x[4] * x[5]).sqrt() + x[3].atan2(x[2]) + x[1].atan2(x[0]);
+                acc += (x[0] * x[0] + x[1] * x[1]).sqrt()
+                    + (x[4] * x[5]).sqrt()
+                    + x[3].atan2(x[2])
+                    + x[1].atan2(x[0]);
             }
             black_box(acc)
         })
@@ -173,5 +207,12 @@ fn bench_floor(c: &mut Criterion) {
     grp.finish();
 }
 
-criterion_group!(benches, bench_leg, bench_tick, bench_cycle, bench_rnea, bench_floor);
+criterion_group!(
+    benches,
+    bench_leg,
+    bench_tick,
+    bench_cycle,
+    bench_rnea,
+    bench_floor
+);
 criterion_main!(benches);
