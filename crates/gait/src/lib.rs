@@ -532,7 +532,7 @@ impl Gait {
             });
         }
         let steps = (self.duration() / dt).ceil();
-        if !(steps <= MAX_CHECK_STEPS) {
+        if !steps.is_finite() || steps > MAX_CHECK_STEPS {
             return Err(Error::Parameter {
                 name: "dt",
                 value: dt,

@@ -304,7 +304,8 @@ fn times_outside_the_motion_are_errors_not_nans() {
 #[test]
 fn bad_parameters_are_rejected_with_the_allowed_range() {
     let cfg = paper_robot();
-    let cases: Vec<(Box<dyn Fn(&mut tripod_gait::GaitParams)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut tripod_gait::GaitParams)>;
+    let cases: Vec<(Edit, &str)> = vec![
         (Box::new(|p| p.stroke = 0.0), "gait.stroke"),
         (Box::new(|p| p.cycle_time = Real::NAN), "gait.cycle_time"),
         (Box::new(|p| p.swing_order = [0, 0, 2]), "gait.swing_order"),
