@@ -282,11 +282,6 @@ fn simulate_writes_the_pictures_and_report_and_plot_redraws_them() {
 }
 
 #[test]
-fn the_csv_columns_are_the_ones_the_plots_read() {
-    assert_eq!(tripod::columns(), tripod_plot::simulation_columns());
-}
-
-#[test]
 fn an_unwritable_output_folder_fails_with_exit_5() {
     let dir = tempdir("unwritable");
     std::fs::write(dir.join("file"), "x").unwrap();

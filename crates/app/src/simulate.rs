@@ -304,47 +304,12 @@ fn sim_err(cfg: &RobotConfig) -> impl Fn(tripod_sim::Error) -> AppError + '_ {
 /// The torque components, in CSV column order.
 pub const COMPONENTS: [&str; 6] = ["inertial", "coriolis", "gravity", "body", "foot", "total"];
 
-/// The column names of the CSV, with units.
+/// The column names of the CSV, with units: the format `tripod-plot` reads,
+/// defined there once (`tripod_plot::simulation_columns`). `write_row`
+/// writes the fields in this order; the CSV writer refuses a row of another
+/// length.
 pub fn columns() -> Vec<String> {
-    let mut c: Vec<String> = [
-        "t_s",
-        "cycle",
-        "stage",
-        "swing_leg",
-        "body_x_m",
-        "body_y_m",
-        "body_z_m",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    for l in 1..=3 {
-        for name in [
-            "phase",
-            "q1_rad",
-            "q2_rad",
-            "qd1_rad_s",
-            "qd2_rad_s",
-            "qdd1_rad_s2",
-            "qdd2_rad_s2",
-            "foot_x_m",
-            "foot_y_m",
-            "foot_z_m",
-            "foot_rel_x_m",
-            "foot_rel_y_m",
-            "slide_m",
-        ] {
-            c.push(format!("leg{l}_{name}"));
-        }
-        for j in 1..=2 {
-            for comp in COMPONENTS {
-                c.push(format!("leg{l}_tau{j}_{comp}_Nm"));
-            }
-        }
-        c.push(format!("leg{l}_force_x_N"));
-        c.push(format!("leg{l}_force_y_N"));
-    }
-    c
+    tripod_plot::simulation_columns()
 }
 
 fn slide_of(gait: &Gait, s: &GaitSample, i: usize) -> Result<Real, tripod_gait::Error> {

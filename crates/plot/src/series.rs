@@ -323,8 +323,9 @@ impl Series {
     }
 }
 
-/// The columns `tripod simulate` writes, in order: the format this crate
-/// reads (kept in step with the app's `simulate::columns()`).
+/// The columns `tripod simulate` writes, in order, with units in the names:
+/// the format this crate reads. The app writes its CSV with these names
+/// (`tripod::columns` is this function).
 pub fn simulation_columns() -> Vec<String> {
     let mut c: Vec<String> = [
         "t_s",
