@@ -3,6 +3,8 @@
 //! `cargo bench -p tripod --bench tick` (release). One group per question:
 //!
 //! - `leg`: one leg's FK, IK (both branches) and torque decomposition;
+//! - `trajectory`: one LSPB sample;
+//! - `gait`: one whole-robot gait sample (three legs' joint states at a time t);
 //! - `tick`: one whole-robot tick (gait sample, IK, torques with foot
 //!   reactions for three legs), `fixed-feet` mode, `min-norm` and `min-torque`;
 //! - `cycle`: one whole 6 s cycle at 1 kHz (6001 ticks) into a preallocated buffer;
@@ -87,6 +89,39 @@ fn bench_leg(c: &mut Criterion) {
             ))
         })
     });
+    grp.finish();
+}
+
+fn bench_trajectory_and_gait(c: &mut Criterion) {
+    let cfg = paper_robot();
+    let ts = times(6.0);
+    let lspb = tripod_trajectory::Lspb::new(0.1, 1.2, 2.0, cfg.gait.blend_k).unwrap();
+    let mut grp = c.benchmark_group("trajectory");
+    let mut k = 0;
+    grp.bench_function("lspb sample", |b| {
+        b.iter(|| {
+            k = (k + 1) % ts.len();
+            black_box(lspb.sample(black_box(ts[k] / 3.0)))
+        })
+    });
+    grp.finish();
+    let mut grp = c.benchmark_group("gait");
+    for mode in [
+        tripod_gait::GaitMode::FixedFeet,
+        tripod_gait::GaitMode::Paper,
+    ] {
+        let mut p = cfg.gait.clone();
+        p.mode = mode;
+        let gait = tripod_gait::Gait::new(&cfg.robot, &p, &cfg.start, 1).unwrap();
+        let mut out = tripod_gait::GaitSample::default();
+        grp.bench_function(format!("whole-robot sample, {}", mode.name()), |b| {
+            b.iter(|| {
+                k = (k + 1) % ts.len();
+                gait.sample(black_box(ts[k]), &mut out).unwrap();
+                black_box(&out);
+            })
+        });
+    }
     grp.finish();
 }
 
@@ -210,6 +245,7 @@ fn bench_floor(c: &mut Criterion) {
 criterion_group!(
     benches,
     bench_leg,
+    bench_trajectory_and_gait,
     bench_tick,
     bench_cycle,
     bench_rnea,

@@ -231,6 +231,36 @@ fn an_infeasible_gait_fails_with_exit_4_naming_leg_and_time_and_keeps_old_result
 }
 
 #[test]
+fn check_reports_each_lspb_profiles_blend_time_and_peak_speed() {
+    let dir = tempdir("profiles");
+    let o = tripod(&dir, &["check", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let p = &v["profiles"];
+    let (tf, tb) = (
+        p["duration_s"].as_f64().unwrap(),
+        p["blend_time_s"].as_f64().unwrap(),
+    );
+    assert_eq!(tf, 2.0);
+    // tb = tf/2 (1 - sqrt(1 - 1/K)), K = 1.05.
+    assert!(
+        (tb - 1.0 * (1.0 - (1.0 - 1.0 / 1.05f64).sqrt())).abs() < 1e-12,
+        "{tb}"
+    );
+    let peak = p["swing_path_peak_speed_m_s"].as_f64().unwrap();
+    let acc = p["swing_path_acceleration_m_s2"].as_f64().unwrap();
+    assert!((acc - 1.05 * 4.0 * 0.03 / 4.0).abs() < 1e-12 && (peak - acc * tb).abs() < 1e-15);
+    // Leg 1 swings in stage 1: its knee moves most then.
+    let j = &p["joint_peak_speed_rad_s"];
+    assert!(j[0][0][1].as_f64().unwrap().abs() > j[1][0][1].as_f64().unwrap().abs());
+    let text = stdout(&tripod(&dir, &["check"]));
+    assert!(
+        text.contains("blend time tb = 0.7818 s (0.3909 tf)"),
+        "{text}"
+    );
+}
+
+#[test]
 fn simulate_writes_the_pictures_and_report_and_plot_redraws_them() {
     let dir = tempdir("pictures");
     let o = tripod(&dir, &["simulate", "--rate", "50"]);

@@ -302,6 +302,8 @@ pub struct CheckJson<'a> {
     pub workspace: WorkspaceJson,
     /// The feasibility check of the whole gait.
     pub gait_check: GaitCheckJson,
+    /// The LSPB profiles of one cycle.
+    pub profiles: ProfilesJson,
 }
 
 /// The trunk in `tripod.check.v1`.
@@ -388,6 +390,26 @@ pub struct WorkspaceJson {
     pub clearance_m: f64,
     /// Least knee angle from straight and from folded, deg.
     pub singularity_margin_deg: f64,
+}
+
+/// The LSPB profiles of one cycle in `tripod.check.v1`: every profile
+/// lasts one stage and shares its blend time (`tb` depends on `K` and `tf`
+/// only); the peak speed is `acc * tb`.
+#[derive(Debug, Serialize)]
+pub struct ProfilesJson {
+    /// Duration of each profile (one stage), s.
+    pub duration_s: f64,
+    /// Blend time `tb`, s.
+    pub blend_time_s: f64,
+    /// `tb / tf`.
+    pub blend_fraction: f64,
+    /// The swing foot's path (`fixed-feet` mode): peak speed along the path, m/s.
+    pub swing_path_peak_speed_m_s: f64,
+    /// The swing foot's path: blend acceleration, m/s^2.
+    pub swing_path_acceleration_m_s2: f64,
+    /// The joint profiles of the `paper` mode: `[stage][leg][joint]` peak
+    /// speed (signed), rad/s.
+    pub joint_peak_speed_rad_s: [[[f64; 2]; 3]; 3],
 }
 
 /// The gait check in `tripod.check.v1`.
@@ -477,6 +499,21 @@ pub(crate) fn check(cfg: &RobotConfig, format: Format) -> Result<String, AppErro
             poses: n,
             feasible: true,
         },
+        profiles: {
+            let sw = gait.swing_profile();
+            ProfilesJson {
+                duration_s: sw.duration(),
+                blend_time_s: sw.blend_time(),
+                blend_fraction: sw.blend_time() / sw.duration(),
+                swing_path_peak_speed_m_s: sw.peak_speed(),
+                swing_path_acceleration_m_s2: sw.acceleration(),
+                joint_peak_speed_rad_s: std::array::from_fn(|k| {
+                    std::array::from_fn(|i| {
+                        std::array::from_fn(|j| gait.joint_profile(k, i, j).peak_speed())
+                    })
+                }),
+            }
+        },
     };
     match format {
         Format::Json => json(&report),
@@ -543,6 +580,36 @@ fn render_check(c: &CheckJson<'_>) -> String {
         "  workspace: clearance {} m, singularity margin {:.1} deg",
         c.workspace.clearance_m, c.workspace.singularity_margin_deg
     );
+    let p = &c.profiles;
+    let _ = writeln!(
+        out,
+        "  LSPB profiles: tf = {} s, blend time tb = {:.4} s ({:.4} tf); swing foot path: peak speed {:.6} m/s, blend acceleration {:.6} m/s^2",
+        p.duration_s,
+        p.blend_time_s,
+        p.blend_fraction,
+        p.swing_path_peak_speed_m_s,
+        p.swing_path_acceleration_m_s2
+    );
+    let _ = writeln!(
+        out,
+        "  paper-mode joint profiles, peak speed (rad/s) per stage [joint 1, joint 2]:"
+    );
+    for i in 0..3 {
+        let v = |k: usize| {
+            format!(
+                "[{:+.5}, {:+.5}]",
+                p.joint_peak_speed_rad_s[k][i][0], p.joint_peak_speed_rad_s[k][i][1]
+            )
+        };
+        let _ = writeln!(
+            out,
+            "    leg {}: stage 1 {}  stage 2 {}  stage 3 {}",
+            i + 1,
+            v(0),
+            v(1),
+            v(2)
+        );
+    }
     let k = &c.gait_check;
     if k.rate_hz == 1000.0 {
         let _ = writeln!(

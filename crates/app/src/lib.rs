@@ -14,6 +14,20 @@
 //!
 //! Nothing here panics on user input: every failure is an [`AppError`] with
 //! its exit code (docs/cli.md).
+//!
+//! # Example
+//! The inverse kinematics of the paper's start feet, as `tripod ik` prints
+//! it, and a bad flag as an error with its exit code:
+//! ```
+//! let mut out = Vec::new();
+//! tripod::run_with(["tripod", "ik"], &mut out).unwrap();
+//! let text = String::from_utf8(out).unwrap();
+//! assert!(text.contains("leg 1 (mount 30.0 deg)") && text.contains("auto picks: negative"));
+//!
+//! let err = tripod::run_with(["tripod", "simulate", "--rate", "0"], &mut Vec::new()).unwrap_err();
+//! assert_eq!(err.exit_code(), tripod::exit::USAGE);
+//! assert!(err.to_string().contains("--rate: 0 Hz is out of range"));
+//! ```
 
 mod error;
 mod kin;
