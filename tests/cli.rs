@@ -299,6 +299,20 @@ fn simulate_writes_the_pictures_and_report_and_plot_redraws_them() {
         .map(|e| e.unwrap().file_name())
         .collect();
     assert_eq!(names, vec![std::ffi::OsString::from("simulation.csv")]);
+    // A new run without pictures removes those of the earlier run, which
+    // would no longer match its CSV.
+    let o = tripod(&dir, &["simulate", "--rate", "40", "--no-plots"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("removed 14 pictures of an earlier run"),
+        "{}",
+        stdout(&o)
+    );
+    assert!(
+        !dir.join("results/report.html").exists() && dir.join("results/simulation.csv").exists()
+    );
+    let o = tripod(&dir, &["plot", "results"]);
+    assert!(o.status.success(), "{}", stderr(&o));
     // A folder with no run, or a run of another robot, is an error.
     let o = tripod(&dir, &["plot", "nowhere"]);
     assert_eq!(o.status.code(), Some(5), "{}", stderr(&o));
@@ -322,6 +336,30 @@ fn an_unwritable_output_folder_fails_with_exit_5() {
         "{}",
         stderr(&o)
     );
+}
+
+/// Regression: a failure at the last step (the rename onto a folder) used to
+/// leave the temporary file behind.
+#[test]
+fn a_failed_rename_leaves_no_temporary_file() {
+    let dir = tempdir("rename");
+    std::fs::create_dir_all(dir.join("out/simulation.csv")).unwrap();
+    let o = tripod(
+        &dir,
+        &["simulate", "--rate", "10", "--out", "out", "--no-plots"],
+    );
+    assert_eq!(o.status.code(), Some(5), "{}", stderr(&o));
+    std::fs::create_dir_all(dir.join("robot.urdf")).unwrap();
+    let o = tripod(&dir, &["export", "urdf", "-o", "robot.urdf"]);
+    assert_eq!(o.status.code(), Some(5), "{}", stderr(&o));
+    for d in [dir.join("out"), dir.clone()] {
+        let tmp: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.contains(".tmp-"))
+            .collect();
+        assert!(tmp.is_empty(), "{}: {tmp:?}", d.display());
+    }
 }
 
 fn json(o: &Output) -> serde_json::Value {

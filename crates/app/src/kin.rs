@@ -1,7 +1,7 @@
 //! `tripod fk`, `tripod ik` and `tripod check`.
 
 use crate::output::json;
-use crate::simulate::{MAX_SAMPLES, model_name, reactions_name};
+use crate::simulate::{model_name, reactions_name};
 use crate::{AppError, Format, leg_index, pair};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -432,11 +432,7 @@ pub(crate) fn check(cfg: &RobotConfig, format: Format) -> Result<String, AppErro
         cause,
     })?;
     // 1 kHz, unless that is more than MAX_SAMPLES poses: a check must end.
-    let duration = gait.duration();
-    let mut dt = 1e-3;
-    if duration / dt >= (MAX_SAMPLES - 1) as f64 {
-        dt = duration / (MAX_SAMPLES - 1) as f64;
-    }
+    let dt = crate::simulate::check_step(gait.duration(), 1000.0);
     let n = gait.check(dt).map_err(|cause| AppError::Gait {
         config: cfg.source.clone(),
         cause,

@@ -328,17 +328,11 @@ fn execute(command: Command) -> Result<String, AppError> {
                 cycles: run.cycles,
             };
             let summary = simulate(&cfg, &opts)?;
-            let pictures = if no_plots {
-                None
-            } else {
-                Some(pictures::write(&cfg, &out, summary.samples)?)
-            };
+            let pictures = pictures::write(&cfg, &out, summary.samples, !no_plots)?;
             match format {
                 Format::Text => {
                     let mut text = summary.render();
-                    if let Some(p) = pictures {
-                        text.push_str(&p.render());
-                    }
+                    text.push_str(&pictures.render());
                     Ok(text)
                 }
                 Format::Json => output::json(&summary.json()),

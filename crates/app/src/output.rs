@@ -57,14 +57,19 @@ impl AtomicFile {
         }
     }
 
-    /// Flushes, syncs and renames the file into place.
+    /// Flushes, syncs and renames the file into place; on any failure the
+    /// temporary is removed and the target left as it was.
     pub fn commit(mut self) -> Result<(), AppError> {
-        let mut w = self.writer.take().expect("writer is present until commit");
-        w.flush().map_err(|c| self.error(c))?;
-        let file = w.into_inner().map_err(|e| self.error(e.into_error()))?;
-        file.sync_all().map_err(|c| self.error(c))?;
-        std::fs::rename(&self.tmp, &self.target).map_err(|c| self.error(c))?;
-        Ok(())
+        let w = self.writer.take().expect("writer is present until commit");
+        let done = (|| {
+            let file = w.into_inner().map_err(|e| e.into_error())?;
+            file.sync_all()?;
+            std::fs::rename(&self.tmp, &self.target)
+        })();
+        done.map_err(|c| {
+            let _ = std::fs::remove_file(&self.tmp);
+            self.error(c)
+        })
     }
 }
 

@@ -43,14 +43,41 @@ fn plot_err(e: tripod_plot::Error) -> AppError {
 }
 
 /// Draws every picture of the run in `dir` (its `simulation.csv`) for `cfg`,
-/// unless the run has more than [`MAX_PLOT_SAMPLES`] samples.
-pub fn write(cfg: &RobotConfig, dir: &Path, samples: usize) -> Result<Pictures, AppError> {
-    if samples > MAX_PLOT_SAMPLES {
-        return Ok(Pictures::Skipped(format!(
+/// unless the run has more than [`MAX_PLOT_SAMPLES`] samples; then, and with
+/// `draw == false` (`--no-plots`), removes the pictures of an earlier run
+/// from `dir`, which would no longer match its CSV.
+pub fn write(
+    cfg: &RobotConfig,
+    dir: &Path,
+    samples: usize,
+    draw: bool,
+) -> Result<Pictures, AppError> {
+    let why = if !draw {
+        "--no-plots".to_string()
+    } else if samples > MAX_PLOT_SAMPLES {
+        format!(
             "{samples} samples is more than {MAX_PLOT_SAMPLES}; rerun with a lower --rate or fewer --cycles, or plot a shorter run with `tripod plot`"
-        )));
-    }
-    plot_dir(cfg, dir)
+        )
+    } else {
+        return plot_dir(cfg, dir);
+    };
+    let removed = remove_stale(dir);
+    Ok(Pictures::Skipped(if removed > 0 {
+        format!(
+            "{why} (removed {removed} pictures of an earlier run from {})",
+            dir.display()
+        )
+    } else {
+        why
+    }))
+}
+
+/// Removes the picture files of an earlier run from `dir`; returns how many.
+fn remove_stale(dir: &Path) -> usize {
+    tripod_plot::FILE_NAMES
+        .iter()
+        .filter(|name| std::fs::remove_file(dir.join(name)).is_ok())
+        .count()
 }
 
 /// `tripod plot DIR`: the pictures of an existing run.

@@ -332,7 +332,20 @@ fn write_row<W: std::io::Write>(
     let s = &tick.gait;
     num(w, s.t)?;
     for k in [s.cycle + 1, s.stage + 1, s.swing_leg + 1] {
-        w.write_field(k.to_string())?;
+        // Integers below 2^53 are exact in f64; ryu writes them as "3.0",
+        // so write the digits ourselves into a stack buffer.
+        let mut digits = [0u8; 20];
+        let mut at = digits.len();
+        let mut v = k;
+        loop {
+            at -= 1;
+            digits[at] = b'0' + (v % 10) as u8;
+            v /= 10;
+            if v == 0 {
+                break;
+            }
+        }
+        w.write_field(&digits[at..])?;
     }
     for v in [s.body.x, s.body.y, s.body.z] {
         num(w, v)?;
@@ -370,6 +383,13 @@ fn write_row<W: std::io::Write>(
         num(w, f.y)?;
     }
     w.write_record(None::<&[u8]>)
+}
+
+/// The step of the whole-motion check: 1 ms, or the run's own step if finer,
+/// but never more than [`MAX_SAMPLES`] poses, so that a check always ends.
+pub(crate) fn check_step(duration: Real, rate: Real) -> Real {
+    let dt = (1.0 / rate).min(1e-3);
+    dt.max(duration / (MAX_SAMPLES - 1) as Real)
 }
 
 /// Runs of at least this many samples show a progress bar (on a terminal).
@@ -449,6 +469,12 @@ pub fn simulate(cfg: &RobotConfig, opts: &SimOptions) -> Result<Summary, AppErro
     let paper =
         Gait::new(&cfg.robot, &paper_params, &cfg.start, opts.cycles).map_err(gait_err(cfg))?;
     let n = ctrl.tick_count(opts.rate).map_err(sim_err(cfg))?;
+    // Every pose of the motion is checked at 1 kHz (or the run's rate if
+    // finer), whatever the output rate, before anything is written: a joint
+    // limit crossed between two samples of a coarse run is still found.
+    ctrl.gait()
+        .check(check_step(ctrl.gait().duration(), opts.rate))
+        .map_err(gait_err(cfg))?;
 
     let mut file = match &opts.out {
         Some(dir) => Some(AtomicFile::create(&dir.join("simulation.csv"))?),
@@ -484,9 +510,6 @@ pub fn simulate(cfg: &RobotConfig, opts: &SimOptions) -> Result<Summary, AppErro
     for k in 0..n {
         let t = ctrl.tick_time(k, opts.rate);
         tripod_sim::tick(&ctrl, &mut data, t, &mut tick).map_err(sim_err(cfg))?;
-        ctrl.gait()
-            .check_sample(&tick.gait)
-            .map_err(gait_err(cfg))?;
         stats.add(&tick);
         let mut slides = [0.0; 3];
         for (i, sl) in slides.iter_mut().enumerate() {

@@ -93,7 +93,8 @@ impl Default for FootInput {
 ///   [`FootReactions::MinTorque`] the smallest sum of squared joint torques
 ///   of the support legs, `sum_i |tau0_i - J_i^T F_i|^2`, subject to
 ///   balance.
-/// * `n = 3` (touch-down instants): 6 unknowns, 3 free; the same two rules.
+/// * `n = 3` (a gait with three feet down; tripod's own gait never has
+///   them): 6 unknowns, 3 free; the same two rules.
 /// * `n = 1`: 2 unknowns, 3 equations. The force balance is met exactly
 ///   (`F = f_req`, the only force that moves the robot's centre of mass as
 ///   prescribed) and the moment the point foot cannot supply is reported as
