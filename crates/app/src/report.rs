@@ -46,12 +46,25 @@ pub fn render(s: &Summary) -> String {
                     l + 1,
                     j + 1,
                     name,
-                    c.min,
-                    c.max,
+                    // `+ 0.0` prints a negative zero as 0.
+                    c.min + 0.0,
+                    c.max + 0.0,
                     c.rms()
                 );
             }
         }
+    }
+    let body_zero = s
+        .stats
+        .joints
+        .iter()
+        .flatten()
+        .all(|j| j.body.min == 0.0 && j.body.max == 0.0);
+    if body_zero {
+        let _ = writeln!(
+            out,
+            "  (body: zero throughout: the CG moves at constant speed, so y_c'' = 0; docs/dynamics.md)"
+        );
     }
     let cycles = s.cycles as f64;
     let _ = writeln!(
