@@ -117,24 +117,10 @@ pub fn render(s: &Summary) -> String {
 /// `tripod report --format json` (schema `tripod.report.v1`, docs/cli.md).
 #[derive(Debug, Serialize)]
 pub struct ReportJson<'a> {
-    /// `"tripod.report.v1"`.
-    pub schema: &'static str,
-    /// The config's name.
-    pub robot: &'a str,
-    /// The config's source.
-    pub source: &'a str,
-    /// Gait mode.
-    pub mode: &'a str,
-    /// Torque model.
-    pub model: &'a str,
-    /// Foot-reaction rule.
-    pub foot_reactions: &'a str,
-    /// Cycles run.
-    pub cycles: usize,
-    /// Sample rate, Hz.
-    pub rate_hz: f64,
-    /// Samples taken.
-    pub samples: usize,
+    /// The run: schema, robot, source, mode, model, foot_reactions, cycles,
+    /// rate_hz, samples.
+    #[serde(flatten)]
+    pub run: crate::simulate::RunJson<'a>,
     /// Per leg and joint, leg-major.
     pub joints: Vec<ReportJointJson>,
     /// Largest |foot force| per leg, N (JSON key `peak_foot_force_N`).
@@ -251,15 +237,7 @@ pub fn json(s: &Summary) -> ReportJson<'_> {
         })
         .collect();
     ReportJson {
-        schema: "tripod.report.v1",
-        robot: &s.robot,
-        source: &s.source,
-        mode: s.mode,
-        model: s.model,
-        foot_reactions: s.reactions,
-        cycles: s.cycles,
-        rate_hz: s.rate,
-        samples: s.samples,
+        run: s.run_json("tripod.report.v1"),
         joints,
         peak_foot_force_n: s.stats.peak_foot_force,
         paper_ranges_nm,

@@ -70,10 +70,11 @@ pub(crate) fn reactions_name(r: tripod_dynamics::FootReactions) -> &'static str 
     }
 }
 
-/// `tripod simulate --format json` (schema `tripod.simulate.v1`, docs/cli.md).
+/// The fields every run's JSON document opens with (`tripod.simulate.v1`,
+/// `tripod.report.v1`), flattened into it.
 #[derive(Debug, Serialize)]
-pub struct SimulateJson<'a> {
-    /// `"tripod.simulate.v1"`.
+pub struct RunJson<'a> {
+    /// `"tripod.<command>.v1"`.
     pub schema: &'static str,
     /// The config's name.
     pub robot: &'a str,
@@ -91,6 +92,32 @@ pub struct SimulateJson<'a> {
     pub rate_hz: Real,
     /// Samples taken.
     pub samples: usize,
+}
+
+impl Summary {
+    /// The run's header under `schema`.
+    pub(crate) fn run_json(&self, schema: &'static str) -> RunJson<'_> {
+        RunJson {
+            schema,
+            robot: &self.robot,
+            source: &self.source,
+            mode: self.mode,
+            model: self.model,
+            foot_reactions: self.reactions,
+            cycles: self.cycles,
+            rate_hz: self.rate,
+            samples: self.samples,
+        }
+    }
+}
+
+/// `tripod simulate --format json` (schema `tripod.simulate.v1`, docs/cli.md).
+#[derive(Debug, Serialize)]
+pub struct SimulateJson<'a> {
+    /// The run: schema, robot, source, mode, model, foot_reactions, cycles,
+    /// rate_hz, samples.
+    #[serde(flatten)]
+    pub run: RunJson<'a>,
     /// The CSV written.
     pub csv: Option<String>,
     /// Per leg and joint, leg-major.
@@ -178,15 +205,7 @@ impl Summary {
             }
         }
         SimulateJson {
-            schema: "tripod.simulate.v1",
-            robot: &self.robot,
-            source: &self.source,
-            mode: self.mode,
-            model: self.model,
-            foot_reactions: self.reactions,
-            cycles: self.cycles,
-            rate_hz: self.rate,
-            samples: self.samples,
+            run: self.run_json("tripod.simulate.v1"),
             csv: self.csv.as_ref().map(|p| p.display().to_string()),
             joints,
             slide_m: (0..3)
