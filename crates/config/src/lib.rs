@@ -60,7 +60,7 @@ pub use tripod_kinematics::Robot;
 /// The paper's robot, compiled in: `crates/config/hazra-hui.toml`, inside
 /// this package so that it is published with it. The user-facing
 /// `configs/hazra-hui.toml` is a byte-identical copy (a test in
-/// `tests/hostile.rs` checks it; a copy rather than a symlink, which a
+/// `tests/hostile/` checks it; a copy rather than a symlink, which a
 /// Windows checkout would not keep). Edit both, or copy one over the other.
 pub const PAPER_ROBOT_TOML: &str = include_str!("../hazra-hui.toml");
 

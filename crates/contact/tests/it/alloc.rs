@@ -1,38 +1,7 @@
-//! The solve allocates nothing (counted per thread).
+//! The solve allocates nothing (counted per thread by `allocation-counter`).
 
 use crate::common::*;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use tripod_contact::{Foot, Objective, Vec3, solve};
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-#[allow(unsafe_code)]
-// SAFETY: forwards to the system allocator unchanged; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn solve_allocates_nothing() {
@@ -51,20 +20,21 @@ fn solve_allocates_nothing() {
     for p in &cases {
         let _ = solve(p, Objective::MinNorm);
     }
-    let before = ALLOCATIONS.with(Cell::get);
     let mut iterative = 0;
-    for p in &cases {
-        for o in [Objective::MinNorm, Objective::MaxMargin] {
-            match solve(p, o) {
-                Ok(s) => iterative += usize::from(s.iterative),
-                Err(e) => {
-                    // A fall is a value too, classified without allocating.
-                    let _ = std::hint::black_box(&e);
+    let allocations = allocation_counter::measure(|| {
+        for p in &cases {
+            for o in [Objective::MinNorm, Objective::MaxMargin] {
+                match solve(p, o) {
+                    Ok(s) => iterative += usize::from(s.iterative),
+                    Err(e) => {
+                        // A fall is a value too, classified without allocating.
+                        let _ = std::hint::black_box(&e);
+                    }
                 }
             }
         }
-    }
-    let after = ALLOCATIONS.with(Cell::get);
-    assert_eq!(after - before, 0, "allocations in solve");
+    })
+    .count_total;
+    assert_eq!(allocations, 0, "allocations in solve");
     assert!(iterative > 0, "the barrier path ran");
 }

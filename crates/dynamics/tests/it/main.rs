@@ -22,48 +22,6 @@ use tripod_kinematics::{JointLimit, Leg, LegParams};
 mod faer_oracle;
 use faer_oracle::FaerReactionSolver;
 
-/// Counts heap allocations per thread, so that tests running in parallel do
-/// not see each other's.
-#[allow(unsafe_code)]
-mod counting {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-
-    thread_local! {
-        static COUNT: Cell<usize> = const { Cell::new(0) };
-    }
-
-    pub struct Counting;
-
-    // SAFETY: forwards every call to the system allocator unchanged; the
-    // counter is a const-initialised thread-local without a destructor, so
-    // touching it never allocates.
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-            COUNT.with(|c| c.set(c.get() + 1));
-            // SAFETY: same contract as the caller's.
-            unsafe { System.alloc(layout) }
-        }
-        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-            // SAFETY: same contract as the caller's.
-            unsafe { System.dealloc(ptr, layout) }
-        }
-        unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-            COUNT.with(|c| c.set(c.get() + 1));
-            // SAFETY: same contract as the caller's.
-            unsafe { System.realloc(ptr, layout, new_size) }
-        }
-    }
-
-    /// Allocations made by this thread so far.
-    pub fn count() -> usize {
-        COUNT.with(|c| c.get())
-    }
-}
-
-#[global_allocator]
-static ALLOCATOR: counting::Counting = counting::Counting;
-
 // ---------------------------------------------------------------- fixtures
 
 const PAPER_L1: Real = 0.04;

@@ -469,21 +469,19 @@ fn tick_allocates_nothing() {
                     [false, false, true],
                     [false; 3],
                 ];
-                let before = counting::count();
-                for support in supports {
-                    robot_torques(
-                        &model,
-                        &mut data,
-                        &paper_state(support).state(&model),
-                        &mut out,
-                    )
-                    .unwrap();
-                }
-                assert_eq!(
-                    counting::count() - before,
-                    0,
-                    "{reactions:?} {model_kind:?}"
-                );
+                let allocations = allocation_counter::measure(|| {
+                    for support in supports {
+                        robot_torques(
+                            &model,
+                            &mut data,
+                            &paper_state(support).state(&model),
+                            &mut out,
+                        )
+                        .unwrap();
+                    }
+                })
+                .count_total;
+                assert_eq!(allocations, 0, "{reactions:?} {model_kind:?}");
             }
         }
     }
@@ -491,12 +489,16 @@ fn tick_allocates_nothing() {
     let m = RneaModel::leg(l, &uniform_links()).unwrap();
     let mut d = RneaData::new(&m);
     let env = RneaEnv::default();
-    let before = counting::count();
-    rnea(&m, &mut d, &[0.1, 0.2], &[0.3, 0.4], &[0.5, 0.6], &env).unwrap();
-    assert_eq!(counting::count() - before, 0, "rnea");
+    let allocations = allocation_counter::measure(|| {
+        rnea(&m, &mut d, &[0.1, 0.2], &[0.3, 0.4], &[0.5, 0.6], &env).unwrap();
+    })
+    .count_total;
+    assert_eq!(allocations, 0, "rnea");
     // The counter does count.
-    let before = counting::count();
-    let v = std::hint::black_box(vec![1u8; 16]);
-    assert_eq!(counting::count() - before, 1);
-    drop(v);
+    let allocations = allocation_counter::measure(|| {
+        let v = std::hint::black_box(vec![1u8; 16]);
+        drop(v);
+    })
+    .count_total;
+    assert_eq!(allocations, 1);
 }

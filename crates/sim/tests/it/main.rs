@@ -1,45 +1,11 @@
 //! The control tick: zero allocations, the torque split, the buffer runner,
 //! and the energy balance along a simulated cycle.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use tripod_config::{RobotConfig, paper_robot};
 use tripod_dynamics::{ReactionRule, TorqueModel};
 use tripod_gait::{GaitMode, Phase};
 use tripod_geometry::{Real, Vec2};
 use tripod_sim::{Controller, Error, Stats, Tick, TickData, run, tick};
-
-/// Counts allocations per thread (tests run in parallel: a global count
-/// would see the other tests' allocations).
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    // `try_with`: the thread's slot may be gone while it exits.
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-#[allow(unsafe_code)]
-// SAFETY: forwards to the system allocator unchanged; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 fn controller(
     cfg: &RobotConfig,
@@ -55,11 +21,10 @@ fn controller(
     Controller::new(&cfg.robot, &g, &cfg.start, &d, 1).expect("controller")
 }
 
-/// Allocations made by this thread while `f` runs.
-fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
+/// Allocations made by this thread while `f` runs (the `allocation-counter`
+/// dev-dependency counts per thread, so parallel tests do not interfere).
+fn allocations_during(f: impl FnOnce()) -> u64 {
+    allocation_counter::measure(f).count_total
 }
 
 #[test]

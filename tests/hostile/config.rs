@@ -1,0 +1,260 @@
+//! Arbitrary edits of the paper's config keys, the embedded config, the
+//! documented ranges and configs that never end.
+
+use crate::*;
+
+/// Every key of the paper's config (and a few absent or unknown ones), as
+/// paths of table keys and 0-based array indices.
+pub(crate) fn keys() -> Vec<Vec<Seg>> {
+    let mut out = Vec::new();
+    fn walk(v: &Value, path: &mut Vec<Seg>, out: &mut Vec<Vec<Seg>>) {
+        out.push(path.clone());
+        match v {
+            Value::Table(t) => {
+                for (k, v) in t {
+                    path.push(Seg::Key(k.clone()));
+                    walk(v, path, out);
+                    path.pop();
+                }
+            }
+            Value::Array(a) => {
+                for (i, v) in a.iter().enumerate() {
+                    path.push(Seg::Index(i));
+                    walk(v, path, out);
+                    path.pop();
+                }
+            }
+            _ => {}
+        }
+    }
+    let doc: Value = Value::Table(tripod_config::PAPER_ROBOT_TOML.parse().unwrap());
+    walk(&doc, &mut Vec::new(), &mut out);
+    out.retain(|p| !p.is_empty());
+    for extra in [
+        ["trunk", "inertia"],
+        ["link1", "com"],
+        ["link2", "inertia"],
+        ["trunk", "bogus"],
+    ] {
+        out.push(extra.iter().map(|k| Seg::Key(k.to_string())).collect());
+    }
+    out
+}
+
+#[derive(Debug, Clone)]
+pub(crate) enum Seg {
+    Key(String),
+    Index(usize),
+}
+
+/// A change to one key.
+#[derive(Debug, Clone)]
+pub(crate) enum Edit {
+    /// Multiply the number there (every number of an array) by this.
+    Scale(f64),
+    /// Put this value there (or add the key).
+    Put(Value),
+}
+
+pub(crate) fn scale(v: &Value, k: f64) -> Value {
+    match v {
+        Value::Float(x) => Value::Float(x * k),
+        Value::Integer(i) => Value::Float(*i as f64 * k),
+        Value::Array(a) => Value::Array(a.iter().map(|x| scale(x, k)).collect()),
+        v => v.clone(),
+    }
+}
+
+pub(crate) fn get<'a>(doc: &'a Value, path: &[Seg]) -> Option<&'a Value> {
+    path.iter().try_fold(doc, |cur, s| match (s, cur) {
+        (Seg::Key(k), Value::Table(t)) => t.get(k),
+        (Seg::Index(i), Value::Array(a)) => a.get(*i),
+        _ => None,
+    })
+}
+
+pub(crate) fn set(doc: &mut Value, path: &[Seg], x: Value) {
+    let Some((last, init)) = path.split_last() else {
+        return;
+    };
+    let mut cur = doc;
+    for s in init {
+        cur = match (s, cur) {
+            (Seg::Key(k), Value::Table(t)) => match t.get_mut(k) {
+                Some(v) => v,
+                None => return,
+            },
+            (Seg::Index(i), Value::Array(a)) => match a.get_mut(*i) {
+                Some(v) => v,
+                None => return,
+            },
+            _ => return,
+        };
+    }
+    match (last, cur) {
+        (Seg::Key(k), Value::Table(t)) => {
+            t.insert(k.clone(), x);
+        }
+        (Seg::Index(i), Value::Array(a)) if *i < a.len() => a[*i] = x,
+        _ => {}
+    }
+}
+
+pub(crate) fn float() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        prop::sample::select(
+            &[
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                0.0,
+                -0.0,
+                1e308,
+                -1e308,
+                1e-308,
+                5e-324,
+                1e-300,
+                1e300,
+                f64::MAX,
+                f64::MIN_POSITIVE,
+                -1.0,
+                1.0,
+                1e9,
+                1e-9,
+            ][..]
+        ),
+        any::<f64>(),
+        -1.0f64..1.0,
+        0.0f64..0.2,
+    ]
+}
+
+pub(crate) fn value() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        4 => float().prop_map(Value::Float),
+        1 => any::<i64>().prop_map(Value::Integer),
+        1 => (-5i64..5).prop_map(Value::Integer),
+        1 => prop::sample::select(&["paper", "fixed-feet", "auto", "positive", "negative", "none", "", "x"][..])
+            .prop_map(|s| Value::String(s.to_string())),
+        1 => any::<bool>().prop_map(Value::Boolean),
+        2 => prop::collection::vec(float().prop_map(Value::Float), 0..5).prop_map(Value::Array),
+        1 => prop::collection::vec((-4i64..5).prop_map(Value::Integer), 0..5).prop_map(Value::Array),
+        1 => Just(Value::Table(Default::default())),
+    ]
+}
+
+pub(crate) fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        3 => prop::sample::select(&[0.9, 1.1, 0.5, 2.0, -1.0, 0.0, 1e-3, 1e3, 1e-300, 1e300, f64::NAN, f64::INFINITY][..])
+            .prop_map(Edit::Scale),
+        2 => (0.5f64..1.5).prop_map(Edit::Scale),
+        3 => value().prop_map(Edit::Put),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The paper's config with one to three values replaced by arbitrary TOML
+    /// values (NaN, infinities, huge and tiny numbers, wrong types): the
+    /// loader never panics; a config it accepts goes through check, fk, ik,
+    /// a short report and the URDF export without a panic, and its URDF
+    /// parses.
+    #[test]
+    fn arbitrary_values_in_the_config_never_panic(
+        edits in prop::collection::vec((prop::sample::select(keys()), edit()), 1..4)
+    ) {
+        scratch();
+        let mut doc = Value::Table(tripod_config::PAPER_ROBOT_TOML.parse().unwrap());
+        for (path, e) in &edits {
+            let v = match e {
+                Edit::Put(v) => v.clone(),
+                Edit::Scale(k) => match get(&doc, path) {
+                    Some(old) => scale(old, *k),
+                    None => Value::Float(*k),
+                },
+            };
+            set(&mut doc, path, v);
+        }
+        let Ok(text) = toml::to_string(&doc) else { return Ok(()) };
+        let Ok(cfg) = tripod_config::parse("fuzz.toml", &text) else { return Ok(()) };
+        let path = scratch().join("fuzz-values.toml");
+        std::fs::write(&path, &text).unwrap();
+        let p = path.display().to_string();
+        let cheap = cfg.gait.cycle_time <= 60.0;
+        for args in [
+            vec!["fk", &p],
+            vec!["fk", &p, "--leg", "3", "--joints=10,20"],
+            vec!["ik", &p, "--format", "json"],
+            vec!["ik", &p, "--leg", "2", "--foot=-0.05,0.05"],
+        ] {
+            let _ = run(&args.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
+        }
+        if cheap {
+            for args in [
+            vec!["check", &p, "--format", "json"],
+            vec!["report", &p, "--rate", "10", "--format", "json"],
+            vec!["simulate", &p, "--rate", "5", "--out", "fuzz-out"],
+            vec!["sweep", &p, "--set", "gait.stroke=0.02,0.03", "--rate", "5", "-o", "fuzz-out/sweep.csv"],
+        ] {
+                let _ = run(&args.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
+            }
+        }
+        let urdf = tripod_export::urdf(&cfg, &tripod_export::UrdfOptions::default()).expect("default options");
+        let r = urdf_rs::read_from_string(&urdf).map_err(|e| TestCaseError::fail(format!("{e}\n{urdf}")))?;
+        let mut numbers: Vec<f64> = Vec::new();
+        for l in &r.links {
+            let i = &l.inertial;
+            numbers.extend([i.mass.value, i.inertia.ixx, i.inertia.iyy, i.inertia.izz]);
+            numbers.extend(i.origin.xyz.iter());
+        }
+        for j in &r.joints {
+            numbers.extend(j.origin.xyz.iter().chain(j.origin.rpy.iter()));
+            numbers.extend([j.limit.lower, j.limit.upper, j.limit.effort, j.limit.velocity]);
+        }
+        prop_assert!(numbers.iter().all(|x| x.is_finite()), "{urdf}");
+    }
+}
+
+/// The embedded config (inside the `tripod-config` package, so that it is
+/// published with it) and the user-facing `configs/hazra-hui.toml` are one
+/// file in two places: byte-identical.
+#[test]
+pub(crate) fn the_embedded_config_is_the_user_facing_file() {
+    assert!(
+        include_str!("../../configs/hazra-hui.toml") == tripod_config::PAPER_ROBOT_TOML,
+        "configs/hazra-hui.toml and crates/config/hazra-hui.toml differ: copy one over the other"
+    );
+}
+
+/// docs/cli.md states every range the config checks, as the message does.
+#[test]
+pub(crate) fn the_docs_state_every_range_the_config_checks() {
+    let docs = include_str!("../../docs/cli.md");
+    for (keys, b) in tripod_config::bounds::ALL {
+        assert!(
+            docs.contains(&format!("| {} |", b.describe()))
+                || docs.contains(&format!("| {}, ", b.describe()))
+                || docs.contains(&format!("| {} (", b.describe())),
+            "docs/cli.md does not state {keys}: {}",
+            b.describe()
+        );
+    }
+}
+
+/// A config that never ends (`/dev/zero`) or is over the size cap is exit 3,
+/// at once.
+#[cfg(unix)]
+#[test]
+pub(crate) fn an_endless_config_is_refused_with_exit_3() {
+    scratch();
+    for cmd in ["check", "report", "sweep"] {
+        let mut args = vec![cmd.to_string(), "/dev/zero".to_string()];
+        if cmd == "sweep" {
+            args.extend(["--set".into(), "trunk.mass=0.1,0.2".into()]);
+        }
+        let e = run(&args).unwrap().unwrap_err();
+        assert_eq!(e.exit_code(), 3, "{e}");
+        assert!(e.message().contains("larger than 1048576 bytes"), "{e}");
+    }
+}
