@@ -29,6 +29,115 @@ impl JointState {
     }
 }
 
+/// The trunk's yaw motion at one instant: its heading `psi` about the wall
+/// normal `z` and the heading's rate and acceleration.
+///
+/// Angles and rates are positive counter-clockwise seen from outside the
+/// wall; `heading = 0` puts the body axes along the world axes (the paper's
+/// trunk, which only translates). [`Yaw::default`] is that trunk at rest.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Yaw {
+    /// Heading `psi`, rad.
+    pub heading: Real,
+    /// Heading rate `psi'`, rad/s.
+    pub rate: Real,
+    /// Heading acceleration `psi''`, rad/s^2.
+    pub acc: Real,
+}
+
+/// The trunk's frame at one instant, as the closed forms use it: the
+/// heading's rotation, the turning rates, and the world vectors `a_b` and `g`
+/// in both `{W}` and `{B}` axes.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Frame {
+    /// cos and sin of the heading (1 and 0 exactly at heading 0).
+    c: Real,
+    s: Real,
+    /// Whether the heading is exactly 0: rotations are then skipped, so that
+    /// a non-turning trunk gives today's results bit for bit.
+    aligned: bool,
+    /// `psi'`, `psi''`, and whether either is non-zero.
+    pub rate: Real,
+    pub acc: Real,
+    pub turning: bool,
+    /// Body acceleration and gravity in `{B}` axes, m/s^2.
+    pub ab: Vec2,
+    pub g: Vec2,
+    /// The same in `{W}` axes (the paper's model reads these).
+    pub ab_w: Vec2,
+    pub g_w: Vec2,
+}
+
+impl Frame {
+    pub(crate) fn new(yaw: Yaw, ab_w: Vec2, g_w: Vec2) -> Self {
+        let aligned = yaw.heading == 0.0;
+        let (s, c) = if aligned {
+            (0.0, 1.0)
+        } else {
+            yaw.heading.sin_cos()
+        };
+        let mut f = Self {
+            c,
+            s,
+            aligned,
+            rate: yaw.rate,
+            acc: yaw.acc,
+            turning: yaw.rate != 0.0 || yaw.acc != 0.0,
+            ab: ab_w,
+            g: g_w,
+            ab_w,
+            g_w,
+        };
+        f.ab = f.body_axes(ab_w);
+        f.g = f.body_axes(g_w);
+        f
+    }
+
+    /// `R^T v`: a `{W}` vector in `{B}` axes.
+    #[inline]
+    pub(crate) fn body_axes(&self, v: Vec2) -> Vec2 {
+        if self.aligned {
+            v
+        } else {
+            Vec2::new(self.c * v.x + self.s * v.y, self.c * v.y - self.s * v.x)
+        }
+    }
+
+    /// `R v`: a `{B}` vector in `{W}` axes.
+    #[inline]
+    pub(crate) fn world_axes(&self, v: Vec2) -> Vec2 {
+        if self.aligned {
+            v
+        } else {
+            Vec2::new(self.c * v.x - self.s * v.y, self.s * v.x + self.c * v.y)
+        }
+    }
+}
+
+/// The joint-space coefficients of the trunk's turning on one leg, N m per
+/// unit: the torque due to the turning is
+/// `h_psi psi'' + c_psi psi' + k psi'^2` (see `docs/dynamics.md`, "A turning
+/// trunk").
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TurningTerms {
+    /// `H_psi(q)`, kg m^2: the torque per unit heading acceleration.
+    pub h_psi: [Real; 2],
+    /// `c_psi(q, q')`, kg m^2 / s: the Coriolis torque per unit heading
+    /// rate, `2 h_c [-q2', q1']`.
+    pub c_psi: [Real; 2],
+    /// `k(q)`, kg m^2: the centrifugal torque per unit squared heading rate.
+    pub k: [Real; 2],
+}
+
+impl TurningTerms {
+    /// The torque `h_psi psi'' + c_psi psi' + k psi'^2`, N m.
+    #[inline]
+    pub fn torque(&self, rate: Real, acc: Real) -> [Real; 2] {
+        let r2 = rate * rate;
+        std::array::from_fn(|j| self.h_psi[j] * acc + self.c_psi[j] * rate + self.k[j] * r2)
+    }
+}
+
 /// One leg's joint torques split into their parts, N m, `[hip, knee]`.
 ///
 /// `total` is the sum of the other five: the torque each motor applies
@@ -41,8 +150,10 @@ pub struct TorqueParts {
     pub coriolis: [Real; 2],
     /// Gravity part `G(q)` ("G comp"), N m.
     pub gravity: [Real; 2],
-    /// Part due to the trunk's acceleration `B(q) a_b` (the paper's `y_c''`
-    /// terms), N m.
+    /// Part due to the trunk's motion: its acceleration, `B(q) R^T a_b` (the
+    /// paper's `y_c''` terms), and its turning,
+    /// `H_psi psi'' + c_psi psi' + k psi'^2` ([`TurningTerms`]; zero for a
+    /// trunk that does not turn), N m.
     pub body: [Real; 2],
     /// Part due to the wall's force `F` on the foot, `-J^T F` (the paper's
     /// `M_F`); zero for a swing leg, N m.
@@ -125,6 +236,9 @@ pub struct LegDynamics {
     m11_0: Real,
     /// `m2 L1 c2x`, `m2 L1 c2y`.
     m2l1c2: Vec2,
+    /// The central inertias of the paper's end-mass links, `m_k L_k^2 / 12`
+    /// (its turning terms use the body its `M` describes).
+    end_inertia: [Real; 2],
 }
 
 impl LegDynamics {
@@ -148,6 +262,7 @@ impl LegDynamics {
             m22,
             m11_0: a.inertia_about_joint() + m22 + b.mass * p.l1 * p.l1,
             m2l1c2: b.com * (b.mass * p.l1),
+            end_inertia: [a.mass * p.l1 * p.l1 / 12.0, b.mass * p.l2 * p.l2 / 12.0],
         })
     }
 
@@ -288,35 +403,96 @@ impl LegDynamics {
     /// The wrench the links need to move as prescribed: the sum over both
     /// links of `m_k (a_k - g)` (N) and of their moments about the trunk's
     /// centroid, `p_k x m_k (a_k - g) + I_k w_k'` (N m), for the trunk's
-    /// acceleration `body_acc` and gravity `g` (m/s^2, `{W}`).
+    /// acceleration `body_acc` and gravity `g` (m/s^2, `{W}`) on a trunk
+    /// that does not turn.
     ///
     /// The whole robot's external forces (the feet) must supply the sum of
     /// this over the legs plus the trunk's `m_t (a_b - g)`.
     pub fn required_wrench(&self, s: &JointState, body_acc: Vec2, g: Vec2) -> Wrench {
-        self.required_wrench_at(&self.arms_q(s.q), &s.rates(), body_acc, g)
+        self.required_wrench_turning(s, Yaw::default(), body_acc, g)
     }
 
-    pub(crate) fn required_wrench_at(
+    /// [`LegDynamics::required_wrench`] on a trunk turning as `yaw`: each
+    /// link's acceleration gains `psi'' p^perp + 2 psi' v_rel^perp -
+    /// psi'^2 p` and its angular acceleration `psi''`. The force is in
+    /// `{W}` (as `body_acc` and `g`), the moment about the centroid.
+    pub fn required_wrench_turning(
         &self,
-        p: &Arms,
-        s: &JointRates,
+        s: &JointState,
+        yaw: Yaw,
         body_acc: Vec2,
         g: Vec2,
     ) -> Wrench {
+        let f = Frame::new(yaw, body_acc, g);
+        let w = self.required_wrench_at(&self.arms_q(s.q), &s.rates(), &f);
+        Wrench {
+            force: f.world_axes(w.force),
+            moment: w.moment,
+        }
+    }
+
+    /// The required wrench with the force in `{B}` axes.
+    pub(crate) fn required_wrench_at(&self, p: &Arms, s: &JointRates, f: &Frame) -> Wrench {
         let [a, b] = &self.links;
         let (w1, al1) = (s.qd[0], s.qdd[0]);
         let (w2, al2) = (s.qd[0] + s.qd[1], s.qdd[0] + s.qdd[1]);
-        let ag = body_acc - g;
-        // Accelerations of the centres of mass minus g.
-        let a1 = ag + perp(p.r1) * al1 - p.r1 * (w1 * w1);
-        let a2 = ag + perp(p.l) * al1 - p.l * (w1 * w1) + perp(p.r2) * al2 - p.r2 * (w2 * w2);
-        let f1 = a1 * a.mass;
-        let f2 = a2 * b.mass;
+        let ag = f.ab - f.g;
         let p1 = self.leg.hip() + p.r1;
         let p2 = self.leg.hip() + p.l + p.r2;
+        // Accelerations of the centres of mass minus g.
+        let mut a1 = ag + perp(p.r1) * al1 - p.r1 * (w1 * w1);
+        let mut a2 = ag + perp(p.l) * al1 - p.l * (w1 * w1) + perp(p.r2) * al2 - p.r2 * (w2 * w2);
+        if f.turning {
+            // The frame's turning: alpha x p + 2 omega x v_rel + omega x (omega x p).
+            let v1 = perp(p.r1) * w1;
+            let v2 = perp(p.l) * w1 + perp(p.r2) * w2;
+            let (two_rate, rate2) = (2.0 * f.rate, f.rate * f.rate);
+            a1 += perp(p1) * f.acc + perp(v1) * two_rate - p1 * rate2;
+            a2 += perp(p2) * f.acc + perp(v2) * two_rate - p2 * rate2;
+        }
+        let f1 = a1 * a.mass;
+        let f2 = a2 * b.mass;
+        let mut moment = cross(p1, f1) + a.inertia * al1 + cross(p2, f2) + b.inertia * al2;
+        if f.turning {
+            moment += (a.inertia + b.inertia) * f.acc;
+        }
         Wrench {
             force: f1 + f2,
-            moment: cross(p1, f1) + a.inertia * al1 + cross(p2, f2) + b.inertia * al2,
+            moment,
+        }
+    }
+
+    /// The turning coefficients `H_psi`, `c_psi`, `k` of this leg at joint
+    /// angles `q` and speeds `qd` under `model`: [`TorqueModel::RigidBody`]
+    /// from the configured links, [`TorqueModel::Paper`] (which has no
+    /// turning; tripod's extension) from the end-mass links its `M` and
+    /// `y_c''` terms describe ([`LinkInertia::end_mass`]).
+    pub fn turning_terms(&self, model: TorqueModel, q: [Real; 2], qd: [Real; 2]) -> TurningTerms {
+        self.turning_at(model, &self.arms_q(q), qd)
+    }
+
+    pub(crate) fn turning_at(&self, model: TorqueModel, p: &Arms, qd: [Real; 2]) -> TurningTerms {
+        let [a, b] = &self.links;
+        let (r1, r2, inertia) = match model {
+            TorqueModel::RigidBody => (p.r1, p.r2, [a.inertia, b.inertia]),
+            TorqueModel::Paper => (p.l, p.k2f, self.end_inertia),
+        };
+        let (m1, m2) = (a.mass, b.mass);
+        let hip = self.leg.hip();
+        let lr2 = p.l + r2;
+        let p1 = hip + r1;
+        let p2 = hip + lr2;
+        let hc = m2 * cross(p.l, r2);
+        TurningTerms {
+            h_psi: [
+                m1 * r1.dot(&p1) + m2 * lr2.dot(&p2) + inertia[0] + inertia[1],
+                m2 * r2.dot(&p2) + inertia[1],
+            ],
+            c_psi: [-2.0 * hc * qd[1], 2.0 * hc * qd[0]],
+            k: [
+                -(m1 * cross(r1, p1) + m2 * cross(lr2, p2)),
+                -(m2 * cross(r2, p2)),
+            ],
         }
     }
 
@@ -336,14 +512,33 @@ impl LegDynamics {
         g: Vec2,
         foot_force: Vec2,
     ) -> TorqueParts {
+        self.torques_turning(model, s, Yaw::default(), body_acc, g, foot_force)
+    }
+
+    /// [`LegDynamics::torques`] on a trunk turning as `yaw`. `body_acc`,
+    /// `g` and `foot_force` stay in `{W}`; the joint angles and rates are
+    /// relative to the trunk. The turning's torque
+    /// ([`LegDynamics::turning_terms`]) is added to the `body` part;
+    /// [`TorqueModel::Paper`] reads its link angles `c12`, `c123` from the
+    /// wall's x axis (`psi + theta1 + theta2`, ...).
+    pub fn torques_turning(
+        &self,
+        model: TorqueModel,
+        s: &JointState,
+        yaw: Yaw,
+        body_acc: Vec2,
+        g: Vec2,
+        foot_force: Vec2,
+    ) -> TorqueParts {
         let p = self.arms_q(s.q);
-        let mut t = self.torques_at(model, &p, &s.rates(), body_acc, g);
-        t.foot = Self::foot_part(&p, foot_force);
+        let f = Frame::new(yaw, body_acc, g);
+        let mut t = self.torques_at(model, &p, &s.rates(), &f);
+        t.foot = Self::foot_part(&p, f.body_axes(foot_force));
         t.close();
         t
     }
 
-    /// `-J^T F`, N m.
+    /// `-J^T F`, N m, with `F` in `{B}` axes.
     pub(crate) fn foot_part(p: &Arms, f: Vec2) -> [Real; 2] {
         [-cross(p.l + p.k2f, f), -cross(p.k2f, f)]
     }
@@ -354,15 +549,22 @@ impl LegDynamics {
         model: TorqueModel,
         p: &Arms,
         s: &JointRates,
-        body_acc: Vec2,
-        g: Vec2,
+        f: &Frame,
     ) -> TorqueParts {
-        match model {
-            TorqueModel::RigidBody => self.rigid_body_at(p, s, body_acc, g),
-            TorqueModel::Paper => self.paper_at(p, s, body_acc, g),
+        let mut t = match model {
+            TorqueModel::RigidBody => self.rigid_body_at(p, s, f.ab, f.g),
+            TorqueModel::Paper => self.paper_at(p, s, f),
+        };
+        if f.turning {
+            let turn = self.turning_at(model, p, s.qd).torque(f.rate, f.acc);
+            for j in 0..2 {
+                t.body[j] += turn[j];
+            }
         }
+        t
     }
 
+    /// `body_acc` and `g` in `{B}` axes.
     fn rigid_body_at(&self, p: &Arms, s: &JointRates, body_acc: Vec2, g: Vec2) -> TorqueParts {
         let m = self.mass_matrix_at(p);
         let qdd = Vec2::new(s.qdd[0], s.qdd[1]);
@@ -381,15 +583,17 @@ impl LegDynamics {
         }
     }
 
-    fn paper_at(&self, p: &Arms, s: &JointRates, body_acc: Vec2, g: Vec2) -> TorqueParts {
+    /// Eqs. (6)-(7) with the link angles from the wall's x axis and the
+    /// `{W}` components of gravity and the body acceleration.
+    fn paper_at(&self, p: &Arms, s: &JointRates, f: &Frame) -> TorqueParts {
         let (m1, m2) = (self.links[0].mass, self.links[1].mass);
         let (l1, l2) = (self.leg.params().l1, self.leg.params().l2);
         let (c3, s3) = (p.c3, p.s3);
-        let (c12, c123) = (p.e1.x, p.e2.x);
+        let (c12, c123) = (f.world_axes(p.e1).x, f.world_axes(p.e2).x);
         let [td2, td3] = s.qd;
         let [tdd2, tdd3] = s.qdd;
-        let g = -g.y; // the paper's g: the magnitude of gravity along -y
-        let yc = body_acc.y; // the paper's y_c''
+        let g = -f.g_w.y; // the paper's g: the magnitude of gravity along -y
+        let yc = f.ab_w.y; // the paper's y_c''
         let k = 13.0 / 12.0;
         // Eq. (6).
         let m11 = k * m1 * l1 * l1 + m2 * l1 * l1 + k * m2 * l2 * l2 + 2.0 * m2 * l1 * l2 * c3;

@@ -2,8 +2,9 @@
 //!
 //! This crate turns joint motion into joint torques, split the way the
 //! paper's Section 5 plots them: inertial (`M q''`), Coriolis and centrifugal
-//! (`H`), gravity (`G`), the part due to the trunk's own acceleration (the
-//! paper's `y_c''` terms, here the whole planar body acceleration `a_b`) and
+//! (`H`), gravity (`G`), the part due to the trunk's own motion (the
+//! paper's `y_c''` terms, here the whole planar body acceleration `a_b`, and
+//! tripod's extension: the trunk's turning, `psi'`, `psi''`) and
 //! the part due to the wall's force on the foot (the paper's `M_F`). It also
 //! finds those foot forces from the whole robot's equations of motion.
 //!
@@ -27,10 +28,12 @@
 //! * `{W}`, the world (wall) frame: x and y in the wall's plane, z out of the
 //!   wall toward the viewer. Gravity lies in the wall's plane.
 //! * `{B}`, the body frame: origin at the trunk's centroid (the paper's CG,
-//!   `Sigma_0`), axes parallel to `{W}`'s. The trunk translates without
-//!   turning, so a vector has the same coordinates in `{B}` and `{W}`; only
-//!   positions differ (by the trunk's position). Foot positions, Jacobians
-//!   and moments here are in `{B}` (moments about the centroid).
+//!   `Sigma_0`), axes turned from `{W}`'s by the trunk's heading `psi`
+//!   about `z` ([`RobotState::heading`]; 0, the paper's trunk that only
+//!   translates, makes the axes parallel). Foot positions, Jacobians and
+//!   moments are in `{B}` (moments about the centroid); the inputs
+//!   `body_acceleration` and `gravity` and the output foot forces are in
+//!   `{W}` and rotated at the boundary.
 //! * Each link's own frame: origin at its joint, x along the link toward its
 //!   far end, y normal to it in the wall's plane (the D-H frames of Table 1).
 //!   [`LinkInertia::com`] is given in it.
@@ -105,7 +108,7 @@ mod reactions;
 mod rnea;
 mod robot;
 
-pub use leg::{JointState, LegDynamics, TorqueParts};
+pub use leg::{JointState, LegDynamics, TorqueParts, TurningTerms, Yaw};
 pub use reactions::{FootInput, ReactionProblem, Reactions, Wrench, solve_reactions};
 pub use rnea::{BaseMotion, RneaData, RneaEnv, RneaModel, SpatialInertia, TipLoad, rnea};
 pub use robot::{DynamicsData, DynamicsModel, RobotState, RobotTorques, robot_torques};
@@ -167,8 +170,9 @@ pub struct TrunkInertia {
     pub mass: Real,
     /// Moment of inertia about the centroid, normal to the wall, kg m^2.
     ///
-    /// The trunk translates without turning, so this never enters the
-    /// equations of motion; it is validated and kept for completeness.
+    /// It enters the whole robot's moment balance as `inertia * psi''` when
+    /// the trunk turns ([`RobotState::heading_acc`]); a trunk that only
+    /// translates never feels it.
     pub inertia: Real,
 }
 
@@ -382,6 +386,22 @@ pub enum Error {
     RneaOverflow {
         /// What overflowed.
         quantity: &'static str,
+    },
+    /// The trunk's heading, heading rate or heading acceleration is NaN or infinite.
+    #[error("trunk {quantity} = {value} is not finite")]
+    Heading {
+        /// `heading`, `heading rate` or `heading acceleration`.
+        quantity: &'static str,
+        /// The value (rad, rad/s or rad/s^2).
+        value: Real,
+    },
+    /// A foot's load-share weight is NaN or outside `[0, 1]`.
+    #[error("leg {leg}: load weight = {value} is out of range (allowed: 0 to 1)")]
+    LoadWeight {
+        /// The leg, 1-based.
+        leg: usize,
+        /// The weight given.
+        value: Real,
     },
     /// An [`RneaData`] was made for a different chain.
     #[error("rnea data holds {given} rows but the model's chain has {expected}")]

@@ -2,7 +2,7 @@
 //! equations of motion (see [`ReactionProblem`]).
 
 use crate::{Error, ReactionRule, Real, Vec2};
-use nalgebra::{Matrix6, Matrix6x3, SVD, Vector3, Vector6};
+use nalgebra::{Matrix6, Matrix6x3, SMatrix, SVD, SVector, Vector2, Vector3, Vector6};
 use tripod_geometry::{Matrix2, cross, perp};
 
 /// A planar force and the moment about `+z` that goes with it.
@@ -41,7 +41,9 @@ impl std::ops::AddAssign for Wrench {
 ///
 /// # Frames
 /// `position` is in the body frame `{B}` (relative to the trunk's centroid);
-/// `jacobian` maps joint rates to foot velocity in `{B}` axes.
+/// `jacobian` maps joint rates to foot velocity in `{B}` axes (the whole
+/// problem, forces included, is in `{B}` axes; [`crate::robot_torques`]
+/// rotates its forces to `{W}`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FootInput {
     /// The foot, m, in `{B}`.
@@ -96,7 +98,25 @@ impl Default for FootInput {
 /// When the torque cost does not fix the internal force (support legs at a
 /// singularity, the foot force along a straight leg costing no torque), the
 /// free part is taken as small as possible, i.e. the minimum-norm minimiser.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+///
+/// # Load-share weights
+/// Each support foot has a weight `w_i` in `[0, 1]` ([`ReactionProblem::load`]).
+/// `w_i = 0` is exactly a foot off the wall; all weights 1 give the rules
+/// above, bit for bit. In between:
+/// * [`ReactionRule::MinNorm`] minimises `sum_i |F_i|^2 / w_i`, which gives
+///   `F_i = w_i (f_req / W + q_i^perp n'_req / S)` with `W = sum w_i`, `q_i`
+///   the foot's position relative to the weighted mean `sum w_i p_i / W`,
+///   `S = sum w_i |q_i|^2` and `n'_req` the moment about that mean;
+/// * [`ReactionRule::MinTorque`] minimises
+///   `sum_i |tau0_i - J_i^T F_i|^2 + rho_i |F_i|^2` with the penalty
+///   `rho_i = (1 / w_i - 1) |J_i|_F^2` (N^2 m^2 per N^2, the leg's own
+///   lever squared).
+///
+/// With three feet and one weight going to 0 that foot's force goes to 0
+/// continuously (like `w_i`), and the other two take the balance. With two
+/// feet it cannot: the last foot alone cannot hold a moment, so the
+/// leaving foot keeps the force the moment needs until its weight is 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReactionProblem {
     /// The wrench the feet must supply: the sum over all bodies of
     /// `m (a - g)` and of their moments about the trunk's centroid
@@ -106,20 +126,56 @@ pub struct ReactionProblem {
     pub support: [bool; 3],
     /// Each foot (only the support feet's entries are read).
     pub feet: [FootInput; 3],
+    /// Each foot's load-share weight in `[0, 1]` (see above; only the
+    /// support feet's are read); [`ReactionProblem::default`] has 1.
+    pub load: [Real; 3],
+}
+
+impl Default for ReactionProblem {
+    fn default() -> Self {
+        Self {
+            required: Wrench::default(),
+            support: [false; 3],
+            feet: [FootInput::default(); 3],
+            load: [1.0; 3],
+        }
+    }
 }
 
 impl ReactionProblem {
-    /// The sum over the support legs of their squared joint torques with
-    /// foot forces `forces` (N, `{W}`), `sum_i |tau0_i - J_i^T F_i|^2`, N^2 m^2.
+    /// The sum over the support legs (weight > 0) of their squared joint
+    /// torques with foot forces `forces` (N, `{B}` axes) and the load
+    /// penalty, `sum_i |tau0_i - J_i^T F_i|^2 + rho_i |F_i|^2`, N^2 m^2
+    /// (`rho_i = 0` at weight 1): what [`ReactionRule::MinTorque`] minimises.
     pub fn torque_cost(&self, forces: &[Vec2; 3]) -> Real {
         (0..3)
-            .filter(|&i| self.support[i])
+            .filter(|&i| self.active(i))
             .map(|i| {
                 let f = &self.feet[i];
                 let t = f.jacobian.transpose() * forces[i];
-                (f.torque[0] - t.x).powi(2) + (f.torque[1] - t.y).powi(2)
+                (f.torque[0] - t.x).powi(2)
+                    + (f.torque[1] - t.y).powi(2)
+                    + self.penalty(i) * forces[i].norm_squared()
             })
             .sum()
+    }
+
+    /// Whether foot `i` takes part: on the wall with a weight above 0.
+    #[inline]
+    pub fn active(&self, i: usize) -> bool {
+        self.support[i] && self.load[i] > 0.0
+    }
+
+    /// The load penalty `rho_i = (1 / w_i - 1) |J_i|_F^2` of foot `i`,
+    /// m^2 (0 at weight 1).
+    #[inline]
+    pub fn penalty(&self, i: usize) -> Real {
+        let w = self.load[i];
+        if w >= 1.0 {
+            0.0
+        } else {
+            (1.0 / w - 1.0) * self.feet[i].jacobian.norm_squared()
+        }
     }
 
     /// What `forces` leave unbalanced: the required wrench minus the forces'
@@ -137,7 +193,8 @@ impl ReactionProblem {
 /// The wall's force on each foot and what they leave unbalanced.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Reactions {
-    /// The wall's force on each foot, N, `{W}`; zero for a swing foot.
+    /// The wall's force on each foot, N, in the problem's axes (`{B}`, the
+    /// same as `{W}` for a trunk that does not turn); zero for a swing foot.
     pub forces: [Vec2; 3],
     /// The required wrench the forces do not supply (N, N m about the
     /// centroid): zero up to round-off with two or three separate feet.
@@ -149,11 +206,15 @@ pub struct Reactions {
 struct Prepared {
     idx: [usize; 3],
     n: usize,
-    /// Foot positions relative to their mean, m.
+    /// The active feet's weights (1 for a full support foot).
+    weight: [Real; 3],
+    /// `sum weight`.
+    wsum: Real,
+    /// Foot positions relative to their weighted mean, m.
     shifted: [Vec2; 3],
-    /// `sum |shifted|^2`, m^2.
+    /// `sum weight |shifted|^2`, m^2.
     spread: Real,
-    /// The required moment about the feet's mean, N m.
+    /// The required moment about the feet's weighted mean, N m.
     moment: Real,
 }
 
@@ -177,6 +238,13 @@ fn check(p: &ReactionProblem) -> Result<(), Error> {
         if !p.support[i] {
             continue;
         }
+        let w = p.load[i];
+        if !(0.0..=1.0).contains(&w) {
+            return Err(Error::LoadWeight {
+                leg: i + 1,
+                value: w,
+            });
+        }
         let finite = |v: &[Real]| v.iter().all(|x| x.is_finite());
         for (k, ok) in [
             finite(f.position.as_slice()),
@@ -196,10 +264,12 @@ fn check(p: &ReactionProblem) -> Result<(), Error> {
 
 fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
     let mut idx = [0; 3];
+    let mut weight = [0.0; 3];
     let mut n = 0;
     for i in 0..3 {
-        if p.support[i] {
+        if p.active(i) {
             idx[n] = i;
+            weight[n] = p.load[i];
             n += 1;
         }
     }
@@ -209,24 +279,30 @@ fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
             residual: p.required,
         });
     }
+    // The weighted sums: at weight 1 every product below is exact, so all
+    // weights 1 reproduce the unweighted sums bit for bit.
     let mut mean = Vec2::zeros();
     let mut far = 0.0;
-    for &i in &idx[..n] {
-        mean += p.feet[i].position;
-        far += p.feet[i].position.norm_squared();
+    let mut wsum = 0.0;
+    for (k, &i) in idx[..n].iter().enumerate() {
+        let w = weight[k];
+        mean += p.feet[i].position * w;
+        far += w * p.feet[i].position.norm_squared();
+        wsum += w;
     }
-    mean /= n as Real;
+    mean /= wsum;
     let mut shifted = [Vec2::zeros(); 3];
     let mut spread = 0.0;
     for (k, &i) in idx[..n].iter().enumerate() {
         shifted[k] = p.feet[i].position - mean;
-        spread += shifted[k].norm_squared();
+        spread += weight[k] * shifted[k].norm_squared();
     }
     if spread <= 1e-18 * far {
-        // One foot, or all at one point: force balance only.
+        // One foot, or all at one point: force balance only, shared by weight.
         let mut forces = [Vec2::zeros(); 3];
-        for &i in &idx[..n] {
-            forces[i] = p.required.force / n as Real;
+        let share = p.required.force / wsum;
+        for (k, &i) in idx[..n].iter().enumerate() {
+            forces[i] = share * weight[k];
         }
         return Plan::Done(Reactions {
             forces,
@@ -236,21 +312,24 @@ fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
     Plan::Solve(Prepared {
         idx,
         n,
+        weight,
+        wsum,
         shifted,
         spread,
         moment: p.required.moment - cross(mean, p.required.force),
     })
 }
 
-/// The minimum-norm forces: with positions `q_i` relative to the feet's mean,
-/// `F_i = f_req / n + perp(q_i) n'_req / sum |q_j|^2` (`n'_req` the required
-/// moment about that mean).
+/// The (weighted) minimum-norm forces: with positions `q_i` relative to the
+/// feet's weighted mean,
+/// `F_i = w_i (f_req / W + perp(q_i) n'_req / sum w_j |q_j|^2)` (`n'_req`
+/// the required moment about that mean, `W = sum w_j`).
 fn min_norm(p: &ReactionProblem, s: &Prepared) -> [Vec2; 3] {
     let mut forces = [Vec2::zeros(); 3];
-    let share = p.required.force / s.n as Real;
+    let share = p.required.force / s.wsum;
     let turn = s.moment / s.spread;
     for k in 0..s.n {
-        forces[s.idx[k]] = share + perp(s.shifted[k]) * turn;
+        forces[s.idx[k]] = (share + perp(s.shifted[k]) * turn) * s.weight[k];
     }
     forces
 }
@@ -279,7 +358,8 @@ fn rank_tol(p: &ReactionProblem, s: &Prepared) -> Real {
 /// (faer's dense QR and SVD, `tests/it/faer_oracle.rs`).
 ///
 /// Fails with [`Error::ReactionInput`] when the required wrench or a
-/// support foot's data is not finite (swing feet are not read).
+/// support foot's data is not finite, and [`Error::LoadWeight`] when a
+/// support foot's weight is outside `[0, 1]` (swing feet are not read).
 ///
 /// # Example
 /// Two feet 0.2 m apart under a 1 N load at their midpoint share it:
@@ -295,6 +375,7 @@ fn rank_tol(p: &ReactionProblem, s: &Prepared) -> Real {
 ///     required: Wrench { force: Vec2::new(0.0, 1.0), moment: 0.0 },
 ///     support: [true, true, false],
 ///     feet: [foot(-0.1), foot(0.1), FootInput::default()],
+///     load: [1.0; 3],
 /// };
 /// let r = solve_reactions(ReactionRule::MinNorm, &p).unwrap();
 /// assert!((r.forces[0] - Vec2::new(0.0, 0.5)).norm() < 1e-15);
@@ -334,9 +415,19 @@ fn min_torque_two(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; 3]) {
     let vb = -(p.feet[b].jacobian.transpose() * d);
     let (ea, eb) = (torque_left(p, a, forces[a]), torque_left(p, b, forces[b]));
     let vv = va.norm_squared() + vb.norm_squared();
-    let tol = rank_tol(p, s);
-    if vv > tol * tol {
-        let t = (va.dot(&ea) + vb.dot(&eb)) / vv;
+    let (ra, rb) = (p.penalty(a), p.penalty(b));
+    if ra == 0.0 && rb == 0.0 {
+        let tol = rank_tol(p, s);
+        if vv > tol * tol {
+            let t = (va.dot(&ea) + vb.dot(&eb)) / vv;
+            forces[a] += d * t;
+            forces[b] -= d * t;
+        }
+    } else {
+        // With the load penalty: d/dt of |ea - t va|^2 + |eb - t vb|^2
+        // + ra |F_a + t d|^2 + rb |F_b - t d|^2 = 0 (|d| = 1).
+        let t = (va.dot(&ea) + vb.dot(&eb) - ra * d.dot(&forces[a]) + rb * d.dot(&forces[b]))
+            / (vv + ra + rb);
         forces[a] += d * t;
         forces[b] -= d * t;
     }
@@ -346,13 +437,23 @@ fn min_torque_three(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; 3]) {
     // Projector onto the null space of the balance, with the feet's mean as
     // the moment point: the rows [I I I] / sqrt 3 (twice) and w / |w|, with
     // w = [perp q_1; perp q_2; perp q_3], are orthonormal.
-    let mut w = Vector6::zeros();
+    // The positions relative to the plain (unweighted) mean, computed as
+    // `prepare` does at weight 1 (so bit for bit the same there).
+    let mut mean = Vector2::zeros();
     for k in 0..3 {
-        let v = perp(s.shifted[k]);
+        mean += p.feet[s.idx[k]].position;
+    }
+    mean /= 3.0;
+    let mut w = Vector6::zeros();
+    let mut spread = 0.0;
+    for k in 0..3 {
+        let q = p.feet[s.idx[k]].position - mean;
+        spread += q.norm_squared();
+        let v = perp(q);
         w[2 * k] = v.x;
         w[2 * k + 1] = v.y;
     }
-    let mut proj = Matrix6::identity() - w * w.transpose() / s.spread;
+    let mut proj = Matrix6::identity() - w * w.transpose() / spread;
     for r in 0..6 {
         for c in 0..6 {
             if r % 2 == c % 2 {
@@ -387,6 +488,29 @@ fn min_torque_three(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; 3]) {
     }
     let g = cmat * basis;
     let tol = rank_tol(p, s);
+    let rho: [Real; 3] = std::array::from_fn(|k| p.penalty(s.idx[k]));
+    if rho.iter().any(|&r| r > 0.0) {
+        // With the load penalty: min |e - G z|^2 + |D (F0 + N z)|^2, the
+        // rows of D N (D = diag sqrt(rho)) stacked under G.
+        let mut big = SMatrix::<Real, 12, 3>::zeros();
+        let mut rhs = SVector::<Real, 12>::zeros();
+        big.fixed_view_mut::<6, 3>(0, 0).copy_from(&g);
+        rhs.fixed_rows_mut::<6>(0).copy_from(&e);
+        for k in 0..3 {
+            let sq = rho[k].sqrt();
+            let f0 = forces[s.idx[k]];
+            for c in 0..2 {
+                let r = 6 + 2 * k + c;
+                for col in 0..3 {
+                    big[(r, col)] = sq * basis[(2 * k + c, col)];
+                }
+                rhs[r] = -sq * f0[c];
+            }
+        }
+        let z = least_squares(big, rhs, tol);
+        apply(&basis, z, s, forces);
+        return;
+    }
     let qr = g.qr();
     let r = qr.r();
     let rmin = (0..3)
@@ -403,8 +527,33 @@ fn min_torque_three(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; 3]) {
             .and_then(|svd| svd.solve(&e, tol).ok())
             .unwrap_or_else(Vector3::zeros)
     };
+    apply(&basis, z, s, forces);
+}
+
+/// `forces += N z`.
+fn apply(basis: &Matrix6x3<Real>, z: Vector3<Real>, s: &Prepared, forces: &mut [Vec2; 3]) {
     let df = basis * z;
     for k in 0..3 {
         forces[s.idx[k]] += Vec2::new(df[2 * k], df[2 * k + 1]);
+    }
+}
+
+/// `min |rhs - g z|` for the 12 x 3 penalised problem: QR, or an SVD when
+/// `g` is rank-deficient (the minimum-norm `z`).
+fn least_squares(g: SMatrix<Real, 12, 3>, rhs: SVector<Real, 12>, tol: Real) -> Vector3<Real> {
+    let qr = g.qr();
+    let r = qr.r();
+    let rmin = (0..3)
+        .map(|k| r[(k, k)].abs())
+        .fold(Real::INFINITY, Real::min);
+    if rmin > tol {
+        let mut b = rhs;
+        qr.q_tr_mul(&mut b);
+        r.solve_upper_triangular(&b.fixed_rows::<3>(0).into_owned())
+            .unwrap_or_else(Vector3::zeros)
+    } else {
+        SVD::try_new(g, true, true, Real::EPSILON, 1000)
+            .and_then(|svd| svd.solve(&rhs, tol).ok())
+            .unwrap_or_else(Vector3::zeros)
     }
 }

@@ -1,6 +1,6 @@
 //! The whole robot at one instant: the allocation-free tick.
 
-use crate::leg::{Arms, JointState, LegDynamics, TorqueParts};
+use crate::leg::{Arms, Frame, JointState, LegDynamics, TorqueParts, Yaw};
 use crate::reactions::{FootInput, ReactionProblem, Reactions, Wrench, solve_reactions};
 use crate::{DynamicsParams, Error, Real, Vec2};
 use tripod_kinematics::{JointRates, Leg, LegPose, Robot};
@@ -11,7 +11,8 @@ use tripod_kinematics::{JointRates, Leg, LegPose, Robot};
 ///
 /// # Frames
 /// Legs are in the body frame `{B}` (origin at the trunk's centroid, axes
-/// parallel to the wall's frame `{W}`); gravity is in `{W}`.
+/// turned from the wall's frame `{W}` by the trunk's heading); gravity is in
+/// `{W}`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DynamicsModel {
     legs: [LegDynamics; 3],
@@ -111,22 +112,55 @@ impl DynamicsData {
 ///
 /// Each leg's joint angles come with their link directions as one
 /// kinematics [`LegPose`] (from [`Leg::ik_pose`], as the gait has it, or
-/// from [`Leg::pose`]), so that [`robot_torques`] computes no `sin` or `cos`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// from [`Leg::pose`]), so that [`robot_torques`] computes no `sin` or `cos`
+/// (one `sin_cos` of the heading when it is not 0).
+///
+/// [`RobotState::default`] is the paper's trunk: heading 0, no turning,
+/// every load weight 1 (and every foot off the wall).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobotState {
-    /// Each leg's pose (joint angles `q`, link directions); index 0 is leg 1.
+    /// Each leg's pose (joint angles `q`, link directions, relative to the
+    /// trunk); index 0 is leg 1.
     pub poses: [LegPose; 3],
     /// Each leg's joint speeds and accelerations; index 0 is leg 1.
     pub rates: [JointRates; 3],
-    /// The trunk's acceleration `a_b` in `{W}`, m/s^2.
+    /// The trunk origin's (centroid's) acceleration `a_b` in `{W}`, m/s^2.
     pub body_acceleration: Vec2,
+    /// The trunk's yaw `psi` about the wall normal `z`, rad, counter-clockwise
+    /// seen from outside the wall; 0 puts the body axes along the world axes.
+    pub heading: Real,
+    /// `psi'`, rad/s.
+    pub heading_rate: Real,
+    /// `psi''`, rad/s^2.
+    pub heading_acc: Real,
     /// Which feet are on the wall (in support); index 0 is leg 1.
     pub support: [bool; 3],
+    /// Each support foot's share weight in the foot-reaction rule, in
+    /// `[0, 1]`: 1 is a full support foot, 0 is the same as `support ==
+    /// false`, and in between the foot's force passes continuously to zero
+    /// (see [`crate::ReactionProblem::load`]); index 0 is leg 1.
+    pub load: [Real; 3],
+}
+
+impl Default for RobotState {
+    fn default() -> Self {
+        Self {
+            poses: Default::default(),
+            rates: Default::default(),
+            body_acceleration: Vec2::zeros(),
+            heading: 0.0,
+            heading_rate: 0.0,
+            heading_acc: 0.0,
+            support: [false; 3],
+            load: [1.0; 3],
+        }
+    }
 }
 
 impl RobotState {
     /// The state at joint motions `joints` (index 0 is leg 1), with each
-    /// pose from [`Leg::pose`] of `model`'s legs (two `sin_cos` per leg).
+    /// pose from [`Leg::pose`] of `model`'s legs (two `sin_cos` per leg),
+    /// on a trunk that does not turn (heading 0) with every load weight 1.
     pub fn from_joints(
         model: &DynamicsModel,
         joints: &[JointState; 3],
@@ -138,6 +172,16 @@ impl RobotState {
             rates: joints.map(|s| s.rates()),
             body_acceleration,
             support,
+            ..Self::default()
+        }
+    }
+
+    /// The trunk's yaw motion.
+    pub fn yaw(&self) -> Yaw {
+        Yaw {
+            heading: self.heading,
+            rate: self.heading_rate,
+            acc: self.heading_acc,
         }
     }
 }
@@ -147,14 +191,15 @@ impl RobotState {
 pub struct RobotTorques {
     /// Each leg's torque parts, N m; index 0 is leg 1.
     pub legs: [TorqueParts; 3],
-    /// The wall's force on each foot, N, `{W}`; zero for a swing foot.
+    /// The wall's force on each foot, N, in `{W}` axes; zero for a swing foot.
     pub feet: [Vec2; 3],
     /// The wrench the feet must supply for the prescribed motion: the sum
-    /// over the trunk and all six links of `m (a - g)` (N) and of their
-    /// moments about the trunk's centroid (N m).
+    /// over the trunk and all six links of `m (a - g)` (N, `{W}` axes) and
+    /// of their moments about the trunk's centroid (N m), the trunk's
+    /// `I_t psi''` included.
     pub required: Wrench,
-    /// The part of `required` the foot forces leave unbalanced (N, N m about
-    /// the centroid): round-off with two or three feet; the moment a single
+    /// The part of `required` the foot forces leave unbalanced (N in `{W}`
+    /// axes, N m about the centroid): round-off with two or three feet; the moment a single
     /// point foot cannot supply; everything with no foot or
     /// [`crate::ReactionRule::None`].
     pub residual: Wrench,
@@ -179,6 +224,20 @@ fn check_state(state: &RobotState) -> Result<(), Error> {
     if !(a.x.is_finite() && a.y.is_finite()) {
         return Err(Error::BodyAcceleration { x: a.x, y: a.y });
     }
+    for (quantity, value) in [
+        ("heading", state.heading),
+        ("heading rate", state.heading_rate),
+        ("heading acceleration", state.heading_acc),
+    ] {
+        if !value.is_finite() {
+            return Err(Error::Heading { quantity, value });
+        }
+    }
+    for (i, &value) in state.load.iter().enumerate() {
+        if !(0.0..=1.0).contains(&value) {
+            return Err(Error::LoadWeight { leg: i + 1, value });
+        }
+    }
     Ok(())
 }
 
@@ -190,8 +249,13 @@ fn check_state(state: &RobotState) -> Result<(), Error> {
 /// configured mass properties, whichever torque model is chosen); each
 /// support leg's foot part is then `-J^T F`.
 ///
-/// Fails with [`Error::JointState`] or [`Error::BodyAcceleration`] for a
-/// non-finite input, and [`Error::Overflow`] or [`Error::RobotOverflow`]
+/// The legs and the balance are solved in the trunk's axes `{B}` (gravity
+/// and `a_b` rotated in by the heading); the foot forces, the required
+/// wrench and the residual are rotated back to `{W}`.
+///
+/// Fails with [`Error::JointState`], [`Error::BodyAcceleration`] or
+/// [`Error::Heading`] for a non-finite input, [`Error::LoadWeight`] for a
+/// load weight outside `[0, 1]`, and [`Error::Overflow`] or [`Error::RobotOverflow`]
 /// when finite input overflows (then `out` holds a partial, non-finite
 /// result).
 pub fn robot_torques(
@@ -202,19 +266,22 @@ pub fn robot_torques(
 ) -> Result<(), Error> {
     check_state(state)?;
     let params = &model.params;
-    let g = params.gravity;
-    let ab = state.body_acceleration;
+    let frame = Frame::new(state.yaw(), state.body_acceleration, params.gravity);
     let mut required = Wrench {
-        force: (ab - g) * params.trunk.mass,
+        force: (frame.ab - frame.g) * params.trunk.mass,
         moment: 0.0,
     };
+    if frame.turning {
+        required.moment += params.trunk.inertia * frame.acc;
+    }
     let problem = &mut data.problem;
     problem.support = state.support;
+    problem.load = state.load;
     let arms: [Arms; 3] = std::array::from_fn(|i| model.legs[i].arms(&state.poses[i]));
     for (i, (leg, p)) in model.legs.iter().zip(&arms).enumerate() {
         let s = &state.rates[i];
-        out.legs[i] = leg.torques_at(params.model, p, s, ab, g);
-        let own = leg.required_wrench_at(p, s, ab, g);
+        out.legs[i] = leg.torques_at(params.model, p, s, &frame);
+        let own = leg.required_wrench_at(p, s, &frame);
         let t = &out.legs[i];
         if !(t.is_finite() && own.is_finite()) {
             return Err(Error::Overflow {
@@ -243,9 +310,15 @@ pub fn robot_torques(
         out.legs[i].foot = LegDynamics::foot_part(p, forces[i]);
         out.legs[i].close();
     }
-    out.feet = forces;
-    out.required = required;
-    out.residual = residual;
+    out.feet = forces.map(|f| frame.world_axes(f));
+    out.required = Wrench {
+        force: frame.world_axes(required.force),
+        moment: required.moment,
+    };
+    out.residual = Wrench {
+        force: frame.world_axes(residual.force),
+        moment: residual.moment,
+    };
     for (i, t) in out.legs.iter().enumerate() {
         // A non-finite foot force makes its leg's foot part non-finite.
         if !t.is_finite() {

@@ -187,6 +187,7 @@ proptest! {
             required: Wrench { force: Vec2::new(fx, fy), moment: mz },
             support,
             feet: pos.map(|position| FootInput { position, ..FootInput::default() }),
+            load: [1.0; 3],
         };
         let want = solve_reactions(ReactionRule::MinNorm, &planar).unwrap();
         prop_assume!(want.residual.force.norm() + want.residual.moment.abs() < 1e-9);

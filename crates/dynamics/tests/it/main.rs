@@ -295,6 +295,12 @@ mod whole_robot;
 /// Errors.
 mod errors;
 
+/// A turning trunk.
+mod turning;
+
+/// Load-share weights in the reaction rules.
+mod load;
+
 /// The torque models and reaction rules parse their own names back; an
 /// unknown name lists the allowed ones.
 #[test]

@@ -327,6 +327,7 @@ fn coincident_feet_share_the_force() {
         },
         support: [true, true, false],
         feet: [feet, feet, FootInput::default()],
+        load: [1.0; 3],
     };
     for rule in [ReactionRule::MinNorm, ReactionRule::MinTorque] {
         let a = solve_reactions(rule, &p).unwrap();
@@ -415,6 +416,7 @@ fn three_feet_rank_deficient_solvers_agree() {
         },
         support: [true; 3],
         feet,
+        load: [1.0; 3],
     };
     let a = solve_reactions(ReactionRule::MinTorque, &p).unwrap();
     let b = FaerReactionSolver::new().solve(ReactionRule::MinTorque, &p);
