@@ -266,7 +266,16 @@ fn kkt_residual(p: &ContactProblem, s: &tripod_contact::Solution) -> Option<(Rea
     }
     let m = DMatrix::from_columns(&cols);
     let svd = m.clone().svd(true, true);
-    let coef = svd.solve(&grad, 1e-12).ok()?;
+    // nalgebra's SVD can return singular vectors good to a few 1e-6 only
+    // when singular values cluster (the regression saved in
+    // proptest-regressions/reference.txt: 1.73269 and 1.73268, a solve
+    // residual of 3.6e-6 where the normal equations give 1e-17); iterative
+    // refinement on the residual recovers the least-squares solution.
+    let mut coef = svd.solve(&grad, 1e-12).ok()?;
+    for _ in 0..3 {
+        let r = &grad - &m * &coef;
+        coef += svd.solve(&r, 1e-12).ok()?;
+    }
     let res = (&m * &coef - &grad).norm() / (grad.norm() + 1e-12);
     let most_negative = signed.iter().map(|&j| coef[j]).fold(0.0, Real::min);
     Some((res, most_negative))
@@ -393,4 +402,48 @@ proptest! {
             prop_assert!(ef < 1e-9 && em < 1e-9);
         }
     }
+}
+
+/// The proptest regression of 2026-12-18 (last line of
+/// proptest-regressions/reference.txt): the closed form, no limit active,
+/// equal to clarabel's to 1e-13, but the KKT check's stationarity was 3.6e-6
+/// because nalgebra's SVD of the 12 x 6 matrix `A'` (singular values 1.73269
+/// and 1.73268) recomposes it only to 1.1e-5; with iterative refinement it
+/// is 1.6e-17, as the normal equations give. The check, not the solver.
+#[test]
+fn kkt_check_survives_clustered_singular_values() {
+    let p = ContactProblem {
+        required: tripod_contact::Wrench3 {
+            force: Vec3::new(0.0, 0.9810000000000001, 0.0),
+            moment: Vec3::zeros(),
+        },
+        feet: [
+            foot(
+                0.09104331067995898,
+                -0.13547467988210354,
+                cup(0.005, 3.2056669796151223, 0.8205301862160884),
+            ),
+            foot(
+                -0.02229137889788167,
+                0.14131285971009616,
+                Contact::point(11.988130733905143, 0.3).unwrap(),
+            ),
+            foot(
+                -0.1207533026615224,
+                -0.045831941813415364,
+                Contact::point(9.300728397872554, 0.3).unwrap(),
+            ),
+        ],
+        safety_factor: 1.0,
+    };
+    let s = solve(&p, Objective::MinNorm).unwrap();
+    let (res, neg) = kkt_residual(&p, &s).expect("no apex");
+    assert!(res < 1e-12, "stationarity {res}");
+    assert_eq!(neg, 0.0);
+    let (x, _) = clarabel(&p, Objective::MinNorm).unwrap();
+    let d = unknowns(&p, &s)
+        .iter()
+        .zip(&x)
+        .fold(0.0, |m: Real, (a, b)| m.max((a - b).abs()));
+    assert!(d < 1e-9, "clarabel differs by {d}");
 }
