@@ -59,6 +59,7 @@
 //! ```
 
 mod balance;
+mod fast;
 mod model;
 mod program;
 mod solve;
@@ -66,8 +67,8 @@ mod solve;
 pub use balance::{Body, Wrench3, required_wrench};
 pub use model::{Contact, Holding, Pad, SuctionCup, safety};
 pub use solve::{
-    ContactProblem, Fall, FallMode, Foot, FootResult, MAX_FEET, Objective, Quantity, SafetyFactor,
-    Solution, safety_factor, solve,
+    ContactProblem, Fall, FallMode, Foot, FootResult, MAX_FEET, Objective, Path, Quantity,
+    SafetyFactor, Solution, Solver, safety_factor, solve,
 };
 pub use tripod_geometry::{Real, Vec2, Vec3};
 

@@ -322,6 +322,10 @@ pub(crate) struct LeastNorm {
     pub dropped: [bool; 6],
     /// `b - A x`.
     pub residual: Vec6,
+    /// The multipliers of `rows`: `x = W^-1 rows' lambda`.
+    pub lambda: Vec6,
+    /// Whether `rows` are the balance rows themselves (not rotated).
+    pub plain: bool,
 }
 
 /// The weighted least-norm solution of `A x = b` with `W^-1 = diag(winv)`,
@@ -363,6 +367,8 @@ pub(crate) fn least_norm(a: &Rows, b: &Vec6, winv: &VecN) -> LeastNorm {
         rows_b,
         dropped,
         residual: b - a * x,
+        lambda: coef,
+        plain: false,
     }
 }
 
@@ -381,12 +387,15 @@ pub(crate) fn least_norm_cholesky(a: &Rows, b: &Vec6) -> Option<LeastNorm> {
     if pmin.is_nan() || pmin <= 1e-10 * dmax {
         return None;
     }
-    let x: VecN = a.transpose() * chol.solve(b);
+    let lambda = chol.solve(b);
+    let x: VecN = a.transpose() * lambda;
     Some(LeastNorm {
         x,
         rows: *a,
         rows_b: *b,
         dropped: [false; 6],
         residual: b - a * x,
+        lambda,
+        plain: true,
     })
 }

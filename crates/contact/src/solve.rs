@@ -1,6 +1,7 @@
 //! The contact problem, its solution and the falls (`docs/stability.md`,
 //! sections 4 and 5).
 
+use crate::fast::{self, FootSet};
 use crate::program::{
     Cone, LeastNorm, NV, Program, Rows, SHIFT, Vec6, VecN, least_norm, least_norm_cholesky,
 };
@@ -213,6 +214,8 @@ struct Variant {
 #[derive(Debug, Clone, Copy)]
 struct Setup {
     idx: [usize; MAX_FEET],
+    /// The feet's centroid, m: the moments are about it.
+    p0: Vec2,
     n: usize,
     /// Force scale, N: the unknowns are forces / `fs` and moments / (`fs l`).
     fs: Real,
@@ -362,6 +365,7 @@ fn setup_with(p: &ContactProblem, var: Variant, fast: bool) -> Setup {
         .unwrap_or_else(|| least_norm(&a, &b, &winv));
     Setup {
         idx,
+        p0,
         n,
         fs,
         ell,
@@ -731,12 +735,237 @@ fn classify(p: &ContactProblem, s: &Setup) -> Fall {
     }
 }
 
+/// Which path a [`Solver`] call took.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Path {
+    /// No foot on the surface, or a balance with no solution (a tip).
+    Trivial,
+    /// The closed-form minimum-norm balance met every limit.
+    ClosedForm,
+    /// The semismooth Newton method converged in `steps` steps, started
+    /// from the previous call's multipliers when `warm`.
+    Newton {
+        /// Newton steps taken.
+        steps: usize,
+        /// Whether it started from the previous call's multipliers.
+        warm: bool,
+    },
+    /// The barrier method (`max-margin`, a fall's classification, or the
+    /// Newton method's fallback).
+    Barrier,
+}
+
+/// A contact solver that keeps the last solution's balance multipliers to
+/// start the next call from (a controller calls it once per tick with a
+/// problem close to the last one). Allocation-free, `Copy`, 56 bytes of
+/// state: one per robot, kept across ticks.
+///
+/// [`Solver::solve`] gives the same results as [`solve`] (the same optimum to
+/// round-off, the same falls); only the cost differs.
+///
+/// # Example
+/// ```
+/// use tripod_contact::{Contact, ContactProblem, Foot, Objective, Solver, Vec2, Vec3, Wrench3};
+/// let foot = |x: f64| Foot { position: Vec2::new(x, 0.0), contact: Contact::IDEAL_POINT, in_contact: true };
+/// let mut solver = Solver::new();
+/// for k in 0..3 {
+///     let p = ContactProblem {
+///         required: Wrench3 { force: Vec3::new(0.0, 1.0 + 0.01 * k as f64, 0.0), moment: Vec3::zeros() },
+///         feet: [foot(-0.1), foot(0.1), Foot::default()],
+///         safety_factor: 1.5,
+///     };
+///     let s = solver.solve(&p, Objective::MinNorm).unwrap();
+///     assert!((s.feet[1].force.y - (0.5 + 0.005 * k as f64)).abs() < 1e-15);
+/// }
+/// ```
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Solver {
+    /// The balance multipliers of the last Newton or closed-form solution,
+    /// unscaled, about the world origin: `(force part N, moment part N/m)`.
+    warm: Option<[Real; 6]>,
+    path: Option<Path>,
+}
+
+impl Solver {
+    /// A solver with no previous solution (its first call is a cold one).
+    pub const fn new() -> Self {
+        Self {
+            warm: None,
+            path: None,
+        }
+    }
+
+    /// Forgets the previous solution: the next call is a cold one.
+    pub fn reset(&mut self) {
+        self.warm = None;
+    }
+
+    /// The path the last call took (`None` before the first call, or after
+    /// an input error).
+    pub fn last_path(&self) -> Option<Path> {
+        self.path
+    }
+
+    /// Like [`solve`], started from the previous call's solution.
+    ///
+    /// # Errors
+    /// Those of [`solve`].
+    pub fn solve(&mut self, p: &ContactProblem, objective: Objective) -> Result<Solution, Error> {
+        self.path = None;
+        let r = self.solve_inner(p, objective);
+        if r.is_err() {
+            self.warm = None;
+        }
+        r
+    }
+
+    fn store(&mut self, s: &Setup, lambda: &Vec6) {
+        if !s.ln.plain {
+            self.warm = None;
+            return;
+        }
+        let lf = Vec3::new(lambda[0], lambda[1], lambda[2]);
+        let lm = Vec3::new(lambda[3], lambda[4], lambda[5]);
+        let p0 = Vec3::new(s.p0.x, s.p0.y, 0.0);
+        let f = (lf - lm.cross(&p0)) * s.fs;
+        let m = lm * s.fs;
+        self.warm = Some([f.x, f.y, f.z, m.x, m.y, m.z]);
+    }
+
+    fn start(&self, s: &Setup) -> Option<Vec6> {
+        let w = self.warm?;
+        if !s.ln.plain {
+            return None;
+        }
+        let lm = Vec3::new(w[3], w[4], w[5]) / s.fs;
+        let p0 = Vec3::new(s.p0.x, s.p0.y, 0.0);
+        let lf = Vec3::new(w[0], w[1], w[2]) / s.fs + lm.cross(&p0);
+        let l = Vec6::new(lf.x, lf.y, lf.z, lm.x, lm.y, lm.z);
+        l.iter().all(|v| v.is_finite()).then_some(l)
+    }
+
+    fn solve_inner(&mut self, p: &ContactProblem, objective: Objective) -> Result<Solution, Error> {
+        check(p)?;
+        let mut s = setup_with(p, Variant::default(), objective == Objective::MinNorm);
+        if s.n == 0 {
+            if p.required.force.norm() + p.required.moment.norm() > 0.0 {
+                return Err(Error::NoContact);
+            }
+            self.path = Some(Path::Trivial);
+            return Ok(Solution {
+                feet: [FootResult::default(); MAX_FEET],
+                residual: p.required,
+                line_moment: None,
+                safety_factor: (objective == Objective::MaxMargin)
+                    .then_some(SafetyFactor::Unlimited),
+                iterative: false,
+            });
+        }
+        if let Some(fall) = unbalanced(p, &s) {
+            self.path = Some(Path::Trivial);
+            return Err(Error::Falls(fall));
+        }
+        let theta = 1.0 / p.safety_factor;
+        let (x, iterative, margin) = match objective {
+            Objective::MinNorm => {
+                let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
+                if meets(&prog, &s.ln.x) {
+                    self.path = Some(Path::ClosedForm);
+                    let l = s.ln.lambda;
+                    self.store(&s, &l);
+                    (s.ln.x, false, None)
+                } else {
+                    let warm = self.start(&s);
+                    let sets = foot_sets(p, &s, theta);
+                    let nt =
+                        fast::newton(&s.ln.rows, &s.ln.rows_b, &sets, warm.unwrap_or(s.ln.lambda));
+                    if nt.converged && meets(&prog, &nt.x) {
+                        self.path = Some(Path::Newton {
+                            steps: nt.steps,
+                            warm: warm.is_some(),
+                        });
+                        self.store(&s, &nt.lambda);
+                        (nt.x, true, None)
+                    } else {
+                        self.warm = None;
+                        self.path = Some(Path::Barrier);
+                        // The barrier path needs the orthogonalised rows.
+                        s = setup(p, Variant::default());
+                        let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
+                        let Ok(mut x) = phase1(p, &s, Variant::default(), theta) else {
+                            return Err(Error::Falls(classify(p, &s)));
+                        };
+                        if !prog.barrier(&mut x, GAP, &|_| false) {
+                            return Err(Error::Solver);
+                        }
+                        (x, true, None)
+                    }
+                }
+            }
+            Objective::MaxMargin => {
+                self.path = Some(Path::Barrier);
+                let Some((t, x)) = max_margin(p, &s) else {
+                    return Err(Error::Falls(classify(p, &s)));
+                };
+                if t > theta * (1.0 + 1e-9) {
+                    return Err(Error::Falls(classify(p, &s)));
+                }
+                (x, true, Some(margin_of(t)))
+            }
+        };
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(Error::Solver);
+        }
+        let (feet, residual) = results(p, &s, &x);
+        Ok(Solution {
+            feet,
+            residual,
+            line_moment: line_moment(p, &s),
+            safety_factor: margin,
+            iterative,
+        })
+    }
+}
+
+/// The feet's admissible sets of `min-norm` at `theta` (scaled), for the
+/// Newton method.
+fn foot_sets(p: &ContactProblem, s: &Setup, theta: Real) -> [FootSet; MAX_FEET] {
+    let mut sets = [FootSet::default(); MAX_FEET];
+    for &i in &s.idx[..s.n] {
+        let c = &p.feet[i].contact;
+        let set = &mut sets[i];
+        set.on = true;
+        if !c.limited() {
+            continue;
+        }
+        set.limited = true;
+        set.h = theta * c.holding / s.fs;
+        if c.mu.is_finite() {
+            set.groups[set.ng] = (0, 2, c.mu);
+            set.ng += 1;
+        }
+        if s.tilt[i] {
+            set.groups[set.ng] = (3, 2, c.tilt_arm / s.ell[i]);
+            set.ng += 1;
+        }
+        if s.twist[i] {
+            set.groups[set.ng] = (5, 1, c.twist_arm / s.ell[i]);
+            set.ng += 1;
+        }
+    }
+    sets
+}
+
 /// Shares the required wrench among the feet on the surface under
 /// `objective`, within every foot's limits at the problem's safety factor.
 ///
 /// The closed-form minimum-norm balance is returned when it meets every
-/// limit; otherwise the barrier method runs (`docs/stability.md`,
-/// section 4). Allocates nothing.
+/// limit; otherwise a semismooth Newton method on the six balance
+/// multipliers runs, and the barrier method when that does not converge in
+/// 30 steps, for `max-margin` and to classify a fall (`docs/stability.md`,
+/// section 4). A cold call: [`Solver`] starts from the previous solution.
+/// Allocates nothing.
 ///
 /// Fails with [`Error::NonFinite`] or [`Error::Parameter`] for bad input,
 /// [`Error::NoContact`] when no foot is on the surface but a wrench is
@@ -758,63 +987,7 @@ fn classify(p: &ContactProblem, s: &Setup) -> Fall {
 /// assert!((s.feet[0].force.y - 0.5).abs() < 1e-15);
 /// ```
 pub fn solve(p: &ContactProblem, objective: Objective) -> Result<Solution, Error> {
-    check(p)?;
-    let mut s = setup_with(p, Variant::default(), objective == Objective::MinNorm);
-    if s.n == 0 {
-        if p.required.force.norm() + p.required.moment.norm() > 0.0 {
-            return Err(Error::NoContact);
-        }
-        return Ok(Solution {
-            feet: [FootResult::default(); MAX_FEET],
-            residual: p.required,
-            line_moment: None,
-            safety_factor: (objective == Objective::MaxMargin).then_some(SafetyFactor::Unlimited),
-            iterative: false,
-        });
-    }
-    if let Some(fall) = unbalanced(p, &s) {
-        return Err(Error::Falls(fall));
-    }
-    let theta = 1.0 / p.safety_factor;
-    let (x, iterative, margin) = match objective {
-        Objective::MinNorm => {
-            let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
-            if meets(&prog, &s.ln.x) {
-                (s.ln.x, false, None)
-            } else {
-                // The barrier path needs the orthogonalised rows.
-                s = setup(p, Variant::default());
-                let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
-                let Ok(mut x) = phase1(p, &s, Variant::default(), theta) else {
-                    return Err(Error::Falls(classify(p, &s)));
-                };
-                if !prog.barrier(&mut x, GAP, &|_| false) {
-                    return Err(Error::Solver);
-                }
-                (x, true, None)
-            }
-        }
-        Objective::MaxMargin => {
-            let Some((t, x)) = max_margin(p, &s) else {
-                return Err(Error::Falls(classify(p, &s)));
-            };
-            if t > theta * (1.0 + 1e-9) {
-                return Err(Error::Falls(classify(p, &s)));
-            }
-            (x, true, Some(margin_of(t)))
-        }
-    };
-    if !x.iter().all(|v| v.is_finite()) {
-        return Err(Error::Solver);
-    }
-    let (feet, residual) = results(p, &s, &x);
-    Ok(Solution {
-        feet,
-        residual,
-        line_moment: line_moment(p, &s),
-        safety_factor: margin,
-        iterative,
-    })
+    Solver::new().solve(p, objective)
 }
 
 /// The robot's safety factor `s*` alone (the [`Objective::MaxMargin`]

@@ -447,3 +447,65 @@ fn kkt_check_survives_clustered_singular_values() {
         .fold(0.0, |m: Real, (a, b)| m.max((a - b).abs()));
     assert!(d < 1e-9, "clarabel differs by {d}");
 }
+
+/// The fast path carries the limit-active problems: over 2000 random
+/// problems (fixed seed) every feasible `min-norm` problem with an active
+/// limit is solved by the Newton method, never the barrier fallback, and a
+/// warm start from a nearby problem's solution gives the same optimum.
+#[test]
+fn newton_solves_every_feasible_limit_active_problem() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    use tripod_contact::{Path, Solver};
+    let mut runner = TestRunner::new_with_rng(
+        Config::default(),
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]),
+    );
+    let strategy = problem_strategy();
+    let (mut newton, mut barrier, mut closed, mut falls, mut steps_max) = (0, 0, 0, 0, 0);
+    for _ in 0..2000 {
+        let p = strategy.new_tree(&mut runner).unwrap().current();
+        let mut solver = Solver::new();
+        match solver.solve(&p, Objective::MinNorm) {
+            Ok(s) => match solver.last_path() {
+                Some(Path::Newton { steps, .. }) => {
+                    newton += 1;
+                    steps_max = steps_max.max(steps);
+                    // A warm start from the same problem's solution, then
+                    // a nearby problem, warm and cold.
+                    let again = solver.solve(&p, Objective::MinNorm).unwrap();
+                    assert!(matches!(
+                        solver.last_path(),
+                        Some(Path::Newton { warm: true, .. })
+                    ));
+                    let d = (0..3).fold(0.0, |m: Real, i| {
+                        m.max((again.feet[i].force - s.feet[i].force).norm())
+                    });
+                    assert!(d < 1e-9, "warm again differs by {d}");
+                    let mut q = p;
+                    q.required.force *= 1.001;
+                    q.required.moment *= 1.001;
+                    if let Ok(w) = solver.solve(&q, Objective::MinNorm) {
+                        let c = solve(&q, Objective::MinNorm).unwrap();
+                        let d = (0..3).fold(0.0, |m: Real, i| {
+                            m.max((w.feet[i].force - c.feet[i].force).norm())
+                                .max((w.feet[i].moment - c.feet[i].moment).norm())
+                        });
+                        assert!(d < 1e-9, "warm and cold differ by {d}");
+                    }
+                }
+                Some(Path::ClosedForm) => closed += 1,
+                other => {
+                    barrier += 1;
+                    eprintln!("{other:?} for {p:?}");
+                }
+            },
+            Err(_) => falls += 1,
+        }
+    }
+    eprintln!(
+        "closed form {closed}, newton {newton} (at most {steps_max} steps), barrier {barrier}, falls {falls}"
+    );
+    assert!(newton > 100, "too few limit-active problems: {newton}");
+    assert_eq!(barrier, 0);
+}
