@@ -1,12 +1,18 @@
-//! One contact solve: 3 feet and 2 feet, each objective, against the
-//! issue's 2 us per tick budget. Figures: docs/stability.md, docs/performance.md.
+//! Contact solves against the 2 us per tick budget: fixed cases
+//! (3 and 2 feet, no limit / a limit active / falling, each objective) and
+//! the paper robot's gait cycle (100 Hz), cold ([`solve`]) and warm (one
+//! [`Solver`] kept across the ticks, as a controller calls it). Figures:
+//! docs/stability.md section 9, docs/performance.md.
+//!
+//! Run: `cargo bench -p tripod-contact --bench contact`
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tripod_contact::{
-    Body, Contact, ContactProblem, Foot, Holding, Objective, SuctionCup, Vec2, Vec3,
-    required_wrench, solve,
+    Body, Contact, ContactProblem, Foot, Holding, Objective, Path, Solver, SuctionCup, Vec2, Vec3,
+    Wrench3, required_wrench, solve,
 };
+use tripod_sim::{Controller, Tick, TickData, tick};
 
 fn cup(holding: f64) -> Contact {
     Contact::suction_cup(&SuctionCup {
@@ -45,32 +51,161 @@ fn problem(three: bool, holding: f64) -> ContactProblem {
     }
 }
 
-fn bench(c: &mut Criterion) {
+/// The paper robot's contact problems over one cycle at 100 Hz with 10 mm
+/// cups (mu 0.5) of holding forces `holding` on the wall, safety factor 1.5
+/// (the assumptions of examples/paper_robot.rs: every body's centre of mass
+/// at the trunk's height).
+fn paper_cycle(holding: [f64; 3]) -> Vec<ContactProblem> {
+    let cfg = tripod_config::paper_robot();
+    let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
+    let mut data = TickData::new();
+    let mut out = Tick::default();
+    let rate = 100.0;
+    let n = ctrl.tick_count(rate).unwrap();
+    let c = holding.map(cup);
+    (0..n)
+        .map(|k| {
+            tick(&ctrl, &mut data, ctrl.tick_time(k, rate), &mut out).unwrap();
+            let s = &out.gait;
+            let req = out.torques.required;
+            let cg = Vec3::new(s.body.x, s.body.y, s.body.z);
+            let f = Vec3::new(req.force.x, req.force.y, 0.0);
+            ContactProblem {
+                required: Wrench3 {
+                    force: f,
+                    moment: cg.cross(&f) + Vec3::new(0.0, 0.0, req.moment),
+                },
+                feet: std::array::from_fn(|i| Foot {
+                    position: Vec2::new(s.legs[i].foot_world.x, s.legs[i].foot_world.y),
+                    contact: c[i],
+                    in_contact: s.legs[i].phase == tripod_gait::Phase::Support,
+                }),
+                safety_factor: 1.5,
+            }
+        })
+        .collect()
+}
+
+fn tag(p: &ContactProblem, o: Objective) -> String {
+    let mut s = Solver::new();
+    match (s.solve(p, o), s.last_path()) {
+        (Err(_), _) => "falls".into(),
+        (Ok(_), Some(Path::Newton { steps, .. })) => format!("newton {steps} steps"),
+        (Ok(_), Some(Path::ClosedForm)) => "closed form".into(),
+        (Ok(_), Some(Path::Barrier)) => "barrier".into(),
+        (Ok(_), _) => "trivial".into(),
+    }
+}
+
+fn fixed(c: &mut Criterion) {
     let mut g = c.benchmark_group("contact solve");
     for (name, three, holding) in [
         ("3 feet, no limit active", true, 40.0),
         ("2 feet, no limit active", false, 40.0),
         ("3 feet, limit active", true, 3.5),
         ("2 feet, limit active", false, 12.0),
+        ("2 feet, falls", false, 4.0),
     ] {
         let p = problem(three, holding);
         for (oname, o) in [
             ("min-norm", Objective::MinNorm),
             ("max-margin", Objective::MaxMargin),
         ] {
-            let r = solve(&p, o);
-            let tag = match &r {
-                Ok(s) if s.iterative => "barrier",
-                Ok(_) => "closed form",
-                Err(_) => "falls",
-            };
-            g.bench_function(format!("{name} / {oname} ({tag})"), |b| {
+            g.bench_function(format!("{name} / {oname} ({})", tag(&p, o)), |b| {
                 b.iter(|| solve(black_box(&p), o))
+            });
+            // Warm: the same problem again from the last solution.
+            let mut warm = Solver::new();
+            let _ = warm.solve(&p, o);
+            g.bench_function(format!("{name} / {oname} warm"), |b| {
+                b.iter(|| {
+                    let mut s = warm;
+                    s.solve(black_box(&p), o)
+                })
             });
         }
     }
     g.finish();
 }
 
-criterion_group!(benches, bench);
+fn cycle(c: &mut Criterion) {
+    let mut g = c.benchmark_group("paper cycle");
+    // 30 N: no limit active. Feet 1, 2 at 5.6 N and foot 3 at 2.2 N: the
+    // min-norm distribution needs up to 5.23, 3.23 and 2.31 N
+    // (examples/paper_robot.rs), so a limit is active at some ticks.
+    for (name, holding) in [
+        ("30 N cups", [30.0; 3]),
+        ("5.6/5.6/2.2 N cups", [5.6, 5.6, 2.2]),
+    ] {
+        let all = paper_cycle(holding);
+        for (oname, o) in [
+            ("min-norm", Objective::MinNorm),
+            ("max-margin", Objective::MaxMargin),
+        ] {
+            // max-margin runs the barrier (about 1 ms): every 50th tick.
+            let ps: Vec<ContactProblem> = match o {
+                Objective::MaxMargin => all.iter().step_by(50).copied().collect(),
+                _ => all.clone(),
+            };
+            // Per-tick paths, and the hardest tick for the warm solver.
+            let mut s = Solver::new();
+            let (mut newton, mut closed, mut other, mut hard, mut hard_steps) = (0, 0, 0, 0, 0);
+            let mut falls = 0;
+            for (k, p) in ps.iter().enumerate() {
+                falls += usize::from(s.solve(p, o).is_err());
+                match s.last_path() {
+                    Some(Path::Newton { steps, .. }) => {
+                        newton += 1;
+                        if steps > hard_steps {
+                            (hard, hard_steps) = (k, steps);
+                        }
+                    }
+                    Some(Path::ClosedForm) => closed += 1,
+                    _ => other += 1,
+                }
+            }
+            let label = format!(
+                "{name} / {oname}: {} ticks, {closed} closed form, {newton} newton, {other} other, {falls} falls",
+                ps.len()
+            );
+            g.bench_function(format!("{label} / cold, whole cycle"), |b| {
+                b.iter(|| {
+                    for p in &ps {
+                        let _ = black_box(solve(black_box(p), o));
+                    }
+                })
+            });
+            g.bench_function(format!("{label} / warm, whole cycle"), |b| {
+                b.iter(|| {
+                    let mut s = Solver::new();
+                    for p in &ps {
+                        let _ = black_box(s.solve(black_box(p), o));
+                    }
+                })
+            });
+            if hard > 0 {
+                let mut before = Solver::new();
+                for p in &ps[..hard] {
+                    let _ = before.solve(p, o);
+                }
+                let p = ps[hard];
+                g.bench_function(
+                    format!("{label} / hardest tick {hard} ({hard_steps} steps) warm"),
+                    |b| {
+                        b.iter(|| {
+                            let mut s = before;
+                            s.solve(black_box(&p), o)
+                        })
+                    },
+                );
+                g.bench_function(format!("{label} / hardest tick {hard} cold"), |b| {
+                    b.iter(|| solve(black_box(&p), o))
+                });
+            }
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, fixed, cycle);
 criterion_main!(benches);

@@ -168,10 +168,18 @@ fn project_all(sets: &[FootSet; 3], y: &VecN, z: &mut VecN, jac: Option<&mut [Ma
     z[NV - 1] = 0.0;
 }
 
-/// The dual function `phi` and, in `z`, the projection at `l`.
-fn phi(a: &Rows, b: &Vec6, sets: &[FootSet; 3], l: &Vec6, z: &mut VecN) -> Real {
+/// The dual function `phi` and, in `z` and `jac`, the projection at `l` and
+/// its Jacobians.
+fn phi(
+    a: &Rows,
+    b: &Vec6,
+    sets: &[FootSet; 3],
+    l: &Vec6,
+    z: &mut VecN,
+    jac: &mut [Mat6; 3],
+) -> Real {
     let y = a.transpose() * l;
-    project_all(sets, &y, z, None);
+    project_all(sets, &y, z, Some(jac));
     y.dot(z) - 0.5 * z.norm_squared() - b.dot(l)
 }
 
@@ -193,10 +201,10 @@ pub(crate) fn newton(a: &Rows, b: &Vec6, sets: &[FootSet; 3], lambda: Vec6) -> N
     let mut z = VecN::zeros();
     let mut jac = [Mat6::zeros(); 3];
     let scale = 1.0 + b.norm();
-    let mut f0 = phi(a, b, sets, &l, &mut z);
+    let mut f0 = phi(a, b, sets, &l, &mut z, &mut jac);
+    let mut zt = VecN::zeros();
+    let mut jt = [Mat6::zeros(); 3];
     for step in 0..MAX_NEWTON {
-        let y = a.transpose() * l;
-        project_all(sets, &y, &mut z, Some(&mut jac));
         let grad = a * z - b;
         let gn = grad.norm();
         if !gn.is_finite() {
@@ -232,12 +240,14 @@ pub(crate) fn newton(a: &Rows, b: &Vec6, sets: &[FootSet; 3], lambda: Vec6) -> N
         let mut accepted = false;
         for _ in 0..40 {
             let ln = l + d * s;
-            let f = phi(a, b, sets, &ln, &mut z);
+            let f = phi(a, b, sets, &ln, &mut zt, &mut jt);
             // Armijo on phi, or (where phi's decrease is below its
             // round-off, near the root) a halved gradient.
-            if f <= f0 + 1e-4 * s * slope || (a * z - b).norm() <= 0.5 * gn {
+            if f <= f0 + 1e-4 * s * slope || (a * zt - b).norm() <= 0.5 * gn {
                 l = ln;
                 f0 = f;
+                z = zt;
+                jac = jt;
                 accepted = true;
                 break;
             }

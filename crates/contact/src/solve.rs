@@ -280,6 +280,30 @@ fn setup(p: &ContactProblem, var: Variant) -> Setup {
 /// A'` when it has full rank (the rows are then not orthogonalised: only
 /// for the closed-form path).
 fn setup_with(p: &ContactProblem, var: Variant, fast: bool) -> Setup {
+    setup_rows(
+        p,
+        var,
+        if fast {
+            Factor::Cholesky
+        } else {
+            Factor::Eigen
+        },
+    )
+}
+
+/// How [`setup_rows`] solves the least-norm balance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Factor {
+    /// The eigen-decomposition (rows orthogonalised, dependent ones dropped).
+    Eigen,
+    /// Cholesky when `A` has full rank, else the eigen-decomposition.
+    Cholesky,
+    /// Not at all: the balance rows only (`ln.x`, `ln.lambda` zero), for a
+    /// warm Newton start.
+    None,
+}
+
+fn setup_rows(p: &ContactProblem, var: Variant, factor: Factor) -> Setup {
     let mut idx = [0; MAX_FEET];
     let mut n = 0;
     for i in 0..MAX_FEET {
@@ -359,10 +383,21 @@ fn setup_with(p: &ContactProblem, var: Variant, fast: bool) -> Setup {
             winv[k] = 1.0;
         }
     }
-    let ln = fast
-        .then(|| least_norm_cholesky(&a, &b))
-        .flatten()
-        .unwrap_or_else(|| least_norm(&a, &b, &winv));
+    let ln = match factor {
+        Factor::None => LeastNorm {
+            x: VecN::zeros(),
+            rows: a,
+            rows_b: b,
+            dropped: [false; 6],
+            residual: Vec6::zeros(),
+            lambda: Vec6::zeros(),
+            plain: true,
+        },
+        Factor::Cholesky => {
+            least_norm_cholesky(&a, &b).unwrap_or_else(|| least_norm(&a, &b, &winv))
+        }
+        Factor::Eigen => least_norm(&a, &b, &winv),
+    };
     Setup {
         idx,
         p0,
@@ -820,6 +855,42 @@ impl Solver {
         r
     }
 
+    /// `min-norm` by the Newton method from the previous multipliers
+    /// alone, with no factorisation of the balance: `None` (nothing
+    /// changed) when there are none or it does not converge.
+    fn warm_min_norm(&mut self, p: &ContactProblem) -> Option<Solution> {
+        self.warm?;
+        let s = setup_rows(p, Variant::default(), Factor::None);
+        if s.n == 0 {
+            return None;
+        }
+        let start = self.start(&s)?;
+        let theta = 1.0 / p.safety_factor;
+        let sets = foot_sets(p, &s, theta);
+        let nt = fast::newton(&s.ln.rows, &s.ln.rows_b, &sets, start);
+        if !nt.converged || !nt.x.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
+        if !meets(&prog, &nt.x) {
+            return None;
+        }
+        self.path = Some(Path::Newton {
+            steps: nt.steps,
+            warm: true,
+        });
+        self.store(&s, &nt.lambda);
+        let (feet, residual) = results(p, &s, &nt.x);
+        Some(Solution {
+            feet,
+            residual,
+            line_moment: line_moment(p, &s),
+            safety_factor: None,
+            // Whether a limit is active: the closed form's test.
+            iterative: !meets(&prog, &(s.ln.rows.transpose() * nt.lambda)),
+        })
+    }
+
     fn store(&mut self, s: &Setup, lambda: &Vec6) {
         if !s.ln.plain {
             self.warm = None;
@@ -847,6 +918,11 @@ impl Solver {
 
     fn solve_inner(&mut self, p: &ContactProblem, objective: Objective) -> Result<Solution, Error> {
         check(p)?;
+        if objective == Objective::MinNorm
+            && let Some(sol) = self.warm_min_norm(p)
+        {
+            return Ok(sol);
+        }
         let mut s = setup_with(p, Variant::default(), objective == Objective::MinNorm);
         if s.n == 0 {
             if p.required.force.norm() + p.required.moment.norm() > 0.0 {
