@@ -25,9 +25,14 @@
 //! [`solve`] uses a solver written for this problem (at most three feet,
 //! 19 unknowns, 6 equations, 12 cones) on fixed-size `nalgebra` matrices:
 //! the closed-form minimum-norm balance when it meets every limit (most
-//! instants), otherwise a primal log-barrier interior-point method with a
-//! phase I. The general conic solver `clarabel` solves the same programs in
-//! the tests as the reference.
+//! instants); with a limit active a semismooth Newton method on the six
+//! balance multipliers, each step an exact projection onto the feet's cones
+//! and a 6 x 6 Cholesky (at most 30 steps); a primal log-barrier
+//! interior-point method with a phase I for `max-margin`, to classify a
+//! fall, and as the Newton method's fallback. [`Solver`] keeps the last
+//! multipliers and starts the next call from them (the control tick's
+//! warm start). The general conic solver `clarabel` solves the same
+//! programs in the tests as the reference.
 //!
 //! # Dependencies
 //! `nalgebra` (fixed-size matrices on the stack: the LU of the 25 x 25
@@ -67,10 +72,11 @@ mod solve;
 pub use balance::{Body, Wrench3, required_wrench};
 pub use model::{Contact, Holding, Pad, SuctionCup, safety};
 pub use solve::{
-    ContactProblem, Fall, FallMode, Foot, FootResult, MAX_FEET, Objective, Path, Quantity,
-    SafetyFactor, Solution, Solver, safety_factor, solve,
+    ContactProblem, Fall, FallMode, Foot, FootResult, LegTorque, MAX_FEET, MIN_TORQUE_DELTA,
+    Objective, Path, Quantity, SafetyFactor, Solution, Solver, safety_factor, solve,
+    solve_min_torque,
 };
-pub use tripod_geometry::{Real, Vec2, Vec3};
+pub use tripod_geometry::{Matrix2, Real, Vec2, Vec3};
 
 /// What went wrong.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -101,4 +107,8 @@ pub enum Error {
     /// The barrier method broke down (a singular Newton system).
     #[error("the contact solver broke down")]
     Solver,
+    /// `min-torque` asked of [`solve`], which has no legs' data: use
+    /// [`solve_min_torque`].
+    #[error("min-torque needs each support leg's Jacobian and torques (solve_min_torque)")]
+    TorqueData,
 }

@@ -14,7 +14,7 @@ const NK: usize = NV + 6;
 const NC: usize = 12;
 
 pub(crate) type VecN = SVector<Real, NV>;
-type MatN = SMatrix<Real, NV, NV>;
+pub(crate) type MatN = SMatrix<Real, NV, NV>;
 pub(crate) type Rows = SMatrix<Real, 6, NV>;
 pub(crate) type Vec6 = SVector<Real, 6>;
 
@@ -45,6 +45,11 @@ pub(crate) struct Program {
     pub shift: [Real; 3],
     /// Whether `x[SHIFT] > 0` is a constraint.
     pub shift_floor: bool,
+    /// A full quadratic term `1/2 x' Q x + q' x` (`min-torque`), when
+    /// `has_q`.
+    pub qmat: MatN,
+    pub qlin: VecN,
+    pub has_q: bool,
 }
 
 impl Program {
@@ -85,6 +90,9 @@ impl Program {
         let mut f = self.lin * x[SHIFT];
         for k in 0..NV {
             f += 0.5 * self.quad[k] * x[k] * x[k];
+        }
+        if self.has_q {
+            f += 0.5 * x.dot(&(self.qmat * x)) + self.qlin.dot(x);
         }
         f
     }
@@ -127,6 +135,10 @@ impl Program {
             }
         }
         g[SHIFT] += tau * self.lin;
+        if self.has_q {
+            *g += (self.qmat * x + self.qlin) * tau;
+            *h += self.qmat * tau;
+        }
         for c in &self.cones[..self.ncones] {
             let n = self.normal(x, c.foot);
             let fz = 6 * c.foot + 2;

@@ -3,9 +3,9 @@
 
 use crate::fast::{self, FootSet};
 use crate::program::{
-    Cone, LeastNorm, NV, Program, Rows, SHIFT, Vec6, VecN, least_norm, least_norm_cholesky,
+    Cone, LeastNorm, MatN, NV, Program, Rows, SHIFT, Vec6, VecN, least_norm, least_norm_cholesky,
 };
-use crate::{Contact, Error, Real, Vec2, Vec3, Wrench3};
+use crate::{Contact, Error, Matrix2, Real, Vec2, Vec3, Wrench3};
 
 /// At most this many feet.
 pub const MAX_FEET: usize = 3;
@@ -48,7 +48,32 @@ pub enum Objective {
     /// The largest safety factor: minimise `t` with the holding forces
     /// scaled by `t`; the solution carries [`Solution::safety_factor`].
     MaxMargin,
+    /// The smallest sum of the support legs' squared joint torques, then
+    /// the smallest `min-norm` cost among those (lexicographic): needs each
+    /// leg's Jacobian and torques, so it is solved by [`solve_min_torque`];
+    /// [`solve`] answers [`Error::TorqueData`].
+    MinTorque,
 }
+
+/// What `min-torque` needs of one support leg (`tripod_dynamics::FootInput`'s
+/// data).
+///
+/// # Frames
+/// `jacobian` maps joint rates to the foot's velocity in the axes of the
+/// problem's forces (`{W}`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LegTorque {
+    /// The foot's Jacobian `d foot / d q`, m/rad, columns `[hip, knee]`.
+    pub jacobian: Matrix2,
+    /// The leg's joint torques without the foot's part, N m, `[hip, knee]`.
+    pub torque: [Real; 2],
+}
+
+/// The weight `delta` of the `min-norm` cost against the torque cost in
+/// `min-torque` with a limit active: `w sum_i |tau_i|^2 + (delta / 2) (sum_i
+/// |f_i|^2 + |m_i|^2 / l_i^2)`, `w = 1 / L^2`, `L^2 = sum_i |J_i|_F^2 / (2
+/// n)` over the `n` support legs (`docs/stability.md`, section 4).
+pub const MIN_TORQUE_DELTA: Real = 1e-6;
 
 /// The robot's safety factor `s*`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -434,6 +459,9 @@ fn program(p: &ContactProblem, s: &Setup, var: Variant, kind: Kind) -> Program {
         base: [0.0; 3],
         shift: [0.0; 3],
         shift_floor: false,
+        qmat: MatN::zeros(),
+        qlin: VecN::zeros(),
+        has_q: false,
     };
     let (quad, shift_on) = match kind {
         Kind::MinNorm { .. } => (1.0, false),
@@ -918,6 +946,9 @@ impl Solver {
 
     fn solve_inner(&mut self, p: &ContactProblem, objective: Objective) -> Result<Solution, Error> {
         check(p)?;
+        if objective == Objective::MinTorque {
+            return Err(Error::TorqueData);
+        }
         if objective == Objective::MinNorm
             && let Some(sol) = self.warm_min_norm(p)
         {
@@ -979,6 +1010,7 @@ impl Solver {
                     }
                 }
             }
+            Objective::MinTorque => return Err(Error::TorqueData),
             Objective::MaxMargin => {
                 self.path = Some(Path::Barrier);
                 let Some((t, x)) = max_margin(p, &s) else {
@@ -1082,4 +1114,138 @@ pub fn safety_factor(p: &ContactProblem) -> Result<Option<SafetyFactor>, Error> 
         return Ok(None);
     }
     Ok(max_margin(p, &s).map(|(t, _)| margin_of(t)))
+}
+
+/// The torque map of the support legs in the scaled unknowns: `tau_i / fs =
+/// t_i - G_i x` (rows `2k, 2k + 1` for the `k`-th foot on the surface),
+/// and the weight `w = 1 / L^2`.
+fn torque_map(s: &Setup, legs: &[LegTorque; MAX_FEET]) -> (Rows, Vec6, Real) {
+    let mut g = Rows::zeros();
+    let mut t = Vec6::zeros();
+    let mut j2 = 0.0;
+    for (k, &i) in s.idx[..s.n].iter().enumerate() {
+        let jac = &legs[i].jacobian;
+        j2 += jac.norm_squared();
+        for r in 0..2 {
+            // tau = tau0 - J' f - [1, 1] m_z.
+            g[(2 * k + r, 6 * i)] = jac[(0, r)];
+            g[(2 * k + r, 6 * i + 1)] = jac[(1, r)];
+            if s.twist[i] {
+                g[(2 * k + r, 6 * i + 5)] = s.ell[i];
+            }
+            t[2 * k + r] = legs[i].torque[r] / s.fs;
+        }
+    }
+    let l2 = (j2 / (2.0 * s.n as Real)).max(1e-12);
+    (g, t, 1.0 / l2)
+}
+
+/// Shares the required wrench among the feet under `min-torque`
+/// ([`Objective::MinTorque`]): the support legs' joint torques `tau_i =
+/// tau0_i - J_i^T f_t,i - [1, 1]^T m_iz` as small as possible in the sum of
+/// squares, then the `min-norm` cost as small as possible among those (the
+/// out-of-plane block costs no motor torque: it takes its minimum norm),
+/// within every foot's limits (`docs/stability.md`, section 4).
+///
+/// With no limit active this is exact and closed-form (the torque least
+/// squares on the balance's null space, its minimum-norm solution); with a
+/// limit active the barrier method minimises `w sum |tau_i|^2 +
+/// (MIN_TORQUE_DELTA / 2) min-norm` ([`MIN_TORQUE_DELTA`]). `legs[i]` is
+/// read for the feet on the surface only. Allocates nothing.
+///
+/// # Errors
+/// Those of [`solve`], and [`Error::NonFinite`] for a support leg's
+/// non-finite Jacobian or torque.
+pub fn solve_min_torque(
+    p: &ContactProblem,
+    legs: &[LegTorque; MAX_FEET],
+) -> Result<Solution, Error> {
+    check(p)?;
+    for (f, l) in p.feet.iter().zip(legs) {
+        if f.in_contact
+            && !(l.jacobian.iter().all(|v| v.is_finite()) && l.torque.iter().all(|v| v.is_finite()))
+        {
+            return Err(Error::NonFinite {
+                what: "leg Jacobian or torque",
+            });
+        }
+    }
+    let s = setup(p, Variant::default());
+    if s.n == 0 {
+        return Solver::new().solve(p, Objective::MinNorm);
+    }
+    if let Some(fall) = unbalanced(p, &s) {
+        return Err(Error::Falls(fall));
+    }
+    let theta = 1.0 / p.safety_factor;
+    let (g, t, w) = torque_map(&s, legs);
+    // The balance's null space: P = I - sum_k r_k r_k' / |r_k|^2 over the
+    // kept (orthogonal) rows, on the active unknowns.
+    let mut proj = MatN::zeros();
+    for k in 0..NV {
+        if s.active[k] {
+            proj[(k, k)] = 1.0;
+        }
+    }
+    for r in 0..6 {
+        if s.ln.dropped[r] {
+            continue;
+        }
+        let row = s.ln.rows.row(r).transpose();
+        let nn = row.norm_squared();
+        if nn > 0.0 {
+            proj -= row * row.transpose() / nn;
+        }
+    }
+    // x = x_p + P G' (G P G')^+ (t - G x_p): the torque least squares on the
+    // null space, its minimum-norm solution.
+    let gp = g * proj;
+    let m = gp * g.transpose();
+    let eig = nalgebra::SymmetricEigen::new(m);
+    let lmax = eig
+        .eigenvalues
+        .iter()
+        .fold(0.0 as Real, |a, &v| a.max(v.abs()));
+    let r = t - g * s.ln.x;
+    let ur = eig.eigenvectors.transpose() * r;
+    let mut c = Vec6::zeros();
+    for k in 0..6 {
+        let l = eig.eigenvalues[k];
+        if l > 1e-12 * lmax && l > 0.0 {
+            c[k] = ur[k] / l;
+        }
+    }
+    let x0: VecN = s.ln.x + gp.transpose() * (eig.eigenvectors * c);
+    let x0 = program(p, &s, Variant::default(), Kind::MinNorm { theta }).project(&x0);
+    let mut prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
+    let (x, iterative) = if meets(&prog, &x0) {
+        (x0, false)
+    } else {
+        for k in 0..NV {
+            if s.active[k] {
+                prog.quad[k] = MIN_TORQUE_DELTA;
+            }
+        }
+        prog.has_q = true;
+        prog.qmat = g.transpose() * g * (2.0 * w);
+        prog.qlin = g.transpose() * t * (-2.0 * w);
+        let Ok(mut x) = phase1(p, &s, Variant::default(), theta) else {
+            return Err(Error::Falls(classify(p, &s)));
+        };
+        if !prog.barrier(&mut x, GAP, &|_| false) {
+            return Err(Error::Solver);
+        }
+        (x, true)
+    };
+    if !x.iter().all(|v| v.is_finite()) {
+        return Err(Error::Solver);
+    }
+    let (feet, residual) = results(p, &s, &x);
+    Ok(Solution {
+        feet,
+        residual,
+        line_moment: line_moment(p, &s),
+        safety_factor: None,
+        iterative,
+    })
 }

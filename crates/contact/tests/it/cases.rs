@@ -174,6 +174,45 @@ proptest! {
 
     /// With ideal point feet and h = 0 the in-plane forces are today's
     /// planar min-norm (tripod-dynamics), the out-of-plane ones zero.
+    /// With no limit active and h = 0, min-torque's in-plane forces are
+    /// tripod-dynamics' `ReactionRule::MinTorque` (point feet: no twist
+    /// moment), the out-of-plane ones zero.
+    #[test]
+    fn point_feet_match_the_planar_min_torque(
+        x in proptest::array::uniform6(-0.15..0.15f64),
+        jac in proptest::array::uniform12(-0.15..0.15f64),
+        tau in proptest::array::uniform6(-0.3..0.3f64),
+        fx in -3.0..3.0f64, fy in -3.0..3.0f64, mz in -0.5..0.5f64,
+        three in any::<bool>(), limited in any::<bool>(),
+    ) {
+        use tripod_contact::{LegTorque, Matrix2, solve_min_torque};
+        use tripod_dynamics::{FootInput, ReactionRule, ReactionProblem, Wrench, solve_reactions};
+        let pos = [Vec2::new(x[0], x[1]), Vec2::new(x[2], x[3]), Vec2::new(x[4], x[5])];
+        let j = [0, 1, 2].map(|i| Matrix2::new(jac[4 * i], jac[4 * i + 1], jac[4 * i + 2], jac[4 * i + 3]));
+        let support = [true, true, three];
+        let planar = ReactionProblem {
+            required: Wrench { force: Vec2::new(fx, fy), moment: mz },
+            support,
+            feet: [0, 1, 2].map(|i| FootInput { position: pos[i], jacobian: j[i], torque: [tau[2 * i], tau[2 * i + 1]] }),
+        };
+        let want = solve_reactions(ReactionRule::MinTorque, &planar).unwrap();
+        prop_assume!(want.residual.force.norm() + want.residual.moment.abs() < 1e-9);
+        let contact = if limited { Contact::point(1e6, 0.5).unwrap() } else { Contact::IDEAL_POINT };
+        let feet = [0, 1, 2].map(|i| Foot { position: pos[i], contact, in_contact: support[i] });
+        let p = problem(Wrench3 { force: Vec3::new(fx, fy, 0.0), moment: Vec3::new(0.0, 0.0, mz) }, feet, 1.5);
+        let legs = [0, 1, 2].map(|i| LegTorque { jacobian: j[i], torque: [tau[2 * i], tau[2 * i + 1]] });
+        let s = solve_min_torque(&p, &legs).unwrap();
+        prop_assert!(!s.iterative);
+        for i in 0..3 {
+            let f = s.feet[i].force;
+            prop_assert!((Vec2::new(f.x, f.y) - want.forces[i]).norm() < 1e-9 * (1.0 + want.forces[i].norm()),
+                "foot {i}: {f:?} vs {:?}", want.forces[i]);
+            prop_assert!(f.z.abs() < 1e-12);
+        }
+        let (ef, em) = balance_error(&p, &s);
+        prop_assert!(ef < 1e-9 && em < 1e-9);
+    }
+
     #[test]
     fn ideal_point_feet_match_the_planar_min_norm(
         x in proptest::array::uniform6(-0.15..0.15f64),
@@ -268,6 +307,12 @@ fn bad_input_is_an_error() {
     assert!(Contact::point(Real::NAN, 0.5).is_err());
     assert!(Contact::point(1.0, -0.5).is_err());
     assert!(tripod_contact::required_wrench(&[], Vec3::new(Real::NAN, 0.0, 0.0)).is_err());
+    // min-torque needs the legs' data.
+    let ok = problem(weight(0.3, Vec3::new(0.0, 0.0, 0.01), WALL), feet, 1.5);
+    assert!(matches!(
+        solve(&ok, Objective::MinTorque),
+        Err(Error::TorqueData)
+    ));
     let none = [Foot::default(); 3];
     assert!(matches!(
         solve(

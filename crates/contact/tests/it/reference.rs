@@ -10,8 +10,8 @@ use clarabel::solver::{
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use tripod_contact::{
-    Body, Contact, ContactProblem, Error, Foot, Objective, Real, SafetyFactor, Vec2, Vec3,
-    required_wrench, safety_factor, solve,
+    Body, Contact, ContactProblem, Error, Foot, LegTorque, MIN_TORQUE_DELTA, Matrix2, Objective,
+    Real, SafetyFactor, Vec2, Vec3, required_wrench, safety_factor, solve, solve_min_torque,
 };
 
 /// The unknowns of the reference formulation: per foot on the surface its
@@ -79,6 +79,40 @@ fn balance(p: &ContactProblem, l: &Layout) -> (DMatrix<Real>, DVector<Real>) {
 /// clarabel on the same program: the unknowns (forces and moments, N and
 /// N m) and `t`, or `None` if it reports infeasibility.
 fn clarabel(p: &ContactProblem, objective: Objective) -> Option<(Vec<Real>, Real)> {
+    clarabel_with(p, objective, None)
+}
+
+/// The support legs' torque map in the reference layout: `tau = tau0 - G w`
+/// (two rows per support leg), and the weight `w = 1 / L^2` of
+/// `MIN_TORQUE_DELTA`'s documentation.
+fn torque_parts(p: &ContactProblem, legs: &[LegTorque; 3]) -> (DMatrix<Real>, DVector<Real>, Real) {
+    let l = Layout::new(p);
+    let on: Vec<usize> = (0..3).filter(|&i| p.feet[i].in_contact).collect();
+    let mut g = DMatrix::zeros(2 * on.len(), l.vars.len());
+    let mut t0 = DVector::zeros(2 * on.len());
+    let mut j2 = 0.0;
+    for (k, &i) in on.iter().enumerate() {
+        let j = &legs[i].jacobian;
+        j2 += j.norm_squared();
+        for r in 0..2 {
+            g[(2 * k + r, l.col(i, 0).unwrap())] = j[(0, r)];
+            g[(2 * k + r, l.col(i, 1).unwrap())] = j[(1, r)];
+            if let Some(c) = l.col(i, 5) {
+                g[(2 * k + r, c)] = 1.0;
+            }
+            t0[2 * k + r] = legs[i].torque[r];
+        }
+    }
+    (g, t0, 1.0 / (j2 / (2.0 * on.len() as Real)).max(1e-12))
+}
+
+/// clarabel on the program of `objective` (`legs` for min-torque: `w |tau0 -
+/// G w|^2 + (delta / 2) min-norm`).
+fn clarabel_with(
+    p: &ContactProblem,
+    objective: Objective,
+    legs: Option<&[LegTorque; 3]>,
+) -> Option<(Vec<Real>, Real)> {
     let l = Layout::new(p);
     let n = l.vars.len();
     let nt = n + 1; // t last (unused by min-norm: fixed by a zero row)
@@ -170,9 +204,25 @@ fn clarabel(p: &ContactProblem, objective: Objective) -> Option<(Vec<Real>, Real
     if margin {
         q[n] = 1.0;
     } else {
+        let delta = if legs.is_some() {
+            MIN_TORQUE_DELTA
+        } else {
+            1.0
+        };
         for (c, &(i, k)) in l.vars.iter().enumerate() {
             let s = p.feet[i].contact.size();
-            pdiag[c][c] = if k < 3 { 1.0 } else { 1.0 / (s * s) };
+            pdiag[c][c] = delta * if k < 3 { 1.0 } else { 1.0 / (s * s) };
+        }
+        if let Some(legs) = legs {
+            let (g, t0, w) = torque_parts(p, legs);
+            let gg = g.transpose() * &g * (2.0 * w);
+            let gt = g.transpose() * &t0 * (-2.0 * w);
+            for r in 0..n {
+                q[r] = gt[r];
+                for c in 0..n {
+                    pdiag[r][c] += gg[(r, c)];
+                }
+            }
         }
     }
     let pm = CscMatrix::from(&pdiag);
@@ -213,14 +263,33 @@ fn unknowns(p: &ContactProblem, s: &tripod_contact::Solution) -> Vec<Real> {
 /// `grad = A' lambda + sum alpha_j grad g_j` over the active limits `g_j >=
 /// 0`, `alpha_j >= 0`, solved here by least squares.
 fn kkt_residual(p: &ContactProblem, s: &tripod_contact::Solution) -> Option<(Real, Real)> {
+    kkt_residual_with(p, s, None)
+}
+
+/// The KKT check of min-norm, or of min-torque's program with `legs`.
+fn kkt_residual_with(
+    p: &ContactProblem,
+    s: &tripod_contact::Solution,
+    legs: Option<&[LegTorque; 3]>,
+) -> Option<(Real, Real)> {
     let l = Layout::new(p);
     let n = l.vars.len();
     let (a, _) = balance(p, &l);
     let w = unknowns(p, s);
     let mut grad = DVector::zeros(n);
+    let delta = if legs.is_some() {
+        MIN_TORQUE_DELTA
+    } else {
+        1.0
+    };
     for (c, &(i, k)) in l.vars.iter().enumerate() {
         let sz = p.feet[i].contact.size();
-        grad[c] = if k < 3 { w[c] } else { w[c] / (sz * sz) };
+        grad[c] = delta * if k < 3 { w[c] } else { w[c] / (sz * sz) };
+    }
+    if let Some(legs) = legs {
+        let (g, t0, wt) = torque_parts(p, legs);
+        let x = DVector::from_vec(w.clone());
+        grad += g.transpose() * (&g * x - t0) * (2.0 * wt);
     }
     let scale = p.required.force.norm() + 1.0;
     let mut cols: Vec<DVector<Real>> = (0..6).map(|r| a.row(r).transpose()).collect();
@@ -508,4 +577,75 @@ fn newton_solves_every_feasible_limit_active_problem() {
     );
     assert!(newton > 100, "too few limit-active problems: {newton}");
     assert_eq!(barrier, 0);
+}
+
+fn legs_strategy() -> impl Strategy<Value = [LegTorque; 3]> {
+    proptest::array::uniform3(
+        (
+            proptest::array::uniform4(-0.15..0.15f64),
+            proptest::array::uniform2(-0.3..0.3f64),
+        )
+            .prop_map(|(j, torque)| LegTorque {
+                jacobian: Matrix2::new(j[0], j[1], j[2], j[3]),
+                torque,
+            }),
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    /// min-torque on random problems: the balance and the limits hold, the
+    /// KKT conditions of its program hold where a limit is active, and
+    /// clarabel on the same program agrees on the torques and the cost.
+    /// Where no limit is active ours is the exact lexicographic optimum,
+    /// clarabel's the weighted one: ours has the smaller torque cost.
+    #[test]
+    fn min_torque_meets_its_limits_kkt_and_clarabel(p in problem_strategy(), legs in legs_strategy()) {
+        let ours = solve_min_torque(&p, &legs);
+        let reference = clarabel_with(&p, Objective::MinTorque, Some(&legs));
+        match ours {
+            Ok(s) => {
+                let (ef, em) = balance_error(&p, &s);
+                prop_assert!(ef < 1e-9 && em < 1e-9, "balance {ef} {em}");
+                prop_assert!(worst_violation(&p, &s) <= 1e-9, "violation {}", worst_violation(&p, &s));
+                let (x, _) = reference.expect("clarabel finds it infeasible");
+                let (g, t0, w) = torque_parts(&p, &legs);
+                let ws = unknowns(&p, &s);
+                let tau_ours = &t0 - &g * DVector::from_vec(ws.clone());
+                let tau_ref = &t0 - &g * DVector::from_vec(x.clone());
+                let scale = 1.0 + t0.norm() + g.norm() * x.iter().fold(0.0, |m: Real, v| m.max(v.abs()));
+                if s.iterative {
+                    if let Some((res, neg)) = kkt_residual_with(&p, &s, Some(&legs)) {
+                        prop_assert!(res < 1e-6, "stationarity {res}");
+                        prop_assert!(neg > -1e-6, "negative multiplier {neg}");
+                    }
+                    let cost = |v: &[Real], tau: &DVector<Real>| -> Real {
+                        let l = Layout::new(&p);
+                        w * tau.norm_squared() + 0.5 * MIN_TORQUE_DELTA * l.vars.iter().zip(v).map(|(&(i, k), x)| {
+                            let sz = p.feet[i].contact.size();
+                            if k < 3 { x * x } else { x * x / (sz * sz) }
+                        }).sum::<Real>()
+                    };
+                    let (cw, cx) = (cost(&ws, &tau_ours), cost(&x, &tau_ref));
+                    prop_assert!(cw <= cx + 1e-9 * (1.0 + cx), "costs ours {cw} clarabel {cx}");
+                    prop_assert!((&tau_ours - &tau_ref).norm() < 1e-4 * scale,
+                        "torques differ by {}", (&tau_ours - &tau_ref).norm());
+                } else {
+                    prop_assert!(tau_ours.norm_squared() <= tau_ref.norm_squared() + 1e-12 * scale * scale,
+                        "torque cost ours {} clarabel {}", tau_ours.norm_squared(), tau_ref.norm_squared());
+                    prop_assert!((&tau_ours - &tau_ref).norm() < 1e-4 * scale,
+                        "torques differ by {}", (&tau_ours - &tau_ref).norm());
+                }
+            }
+            Err(Error::Falls(_)) => {
+                if reference.is_some() {
+                    let t = clarabel(&p, Objective::MaxMargin).map(|(_, t)| t);
+                    prop_assert!(t.is_some_and(|t| (t * p.safety_factor - 1.0).abs() < 1e-6),
+                        "we fall, clarabel holds (t = {t:?})");
+                }
+            }
+            Err(e) => prop_assert!(false, "{e}"),
+        }
+    }
 }
