@@ -111,7 +111,8 @@ fn fixed(c: &mut Criterion) {
             ("min-norm", Objective::MinNorm),
             ("max-margin", Objective::MaxMargin),
         ] {
-            g.bench_function(format!("{name} / {oname} ({})", tag(&p, o)), |b| {
+            eprintln!("{name} / {oname}: {}", tag(&p, o));
+            g.bench_function(format!("{name} / {oname}"), |b| {
                 b.iter(|| solve(black_box(&p), o))
             });
             // Warm: the same problem again from the last solution.
@@ -147,35 +148,36 @@ fn cycle(c: &mut Criterion) {
                 Objective::MaxMargin => all.iter().step_by(50).copied().collect(),
                 _ => all.clone(),
             };
-            // Per-tick paths, and the hardest tick for the warm solver.
+            // Per-tick paths (cold and warm), and the hardest tick for the
+            // warm solver.
             let mut s = Solver::new();
-            let (mut newton, mut closed, mut other, mut hard, mut hard_steps) = (0, 0, 0, 0, 0);
-            let mut falls = 0;
+            let (mut cold_newton, mut warm_newton, mut falls, mut hard, mut hard_steps) =
+                (0, 0, 0, 0, 0);
             for (k, p) in ps.iter().enumerate() {
+                let mut c = Solver::new();
+                let _ = c.solve(p, o);
+                cold_newton += usize::from(matches!(c.last_path(), Some(Path::Newton { .. })));
                 falls += usize::from(s.solve(p, o).is_err());
-                match s.last_path() {
-                    Some(Path::Newton { steps, .. }) => {
-                        newton += 1;
-                        if steps > hard_steps {
-                            (hard, hard_steps) = (k, steps);
-                        }
+                if let Some(Path::Newton { steps, .. }) = s.last_path() {
+                    warm_newton += 1;
+                    if steps >= hard_steps {
+                        (hard, hard_steps) = (k, steps);
                     }
-                    Some(Path::ClosedForm) => closed += 1,
-                    _ => other += 1,
                 }
             }
-            let label = format!(
-                "{name} / {oname}: {} ticks, {closed} closed form, {newton} newton, {other} other, {falls} falls",
+            eprintln!(
+                "cycle {name} {oname}: {} ticks, newton {cold_newton} cold / {warm_newton} warm, {falls} falls, hardest warm tick {hard} ({hard_steps} steps)",
                 ps.len()
             );
-            g.bench_function(format!("{label} / cold, whole cycle"), |b| {
+            let label = format!("{name} {oname}");
+            g.bench_function(format!("{label} cold cycle"), |b| {
                 b.iter(|| {
                     for p in &ps {
                         let _ = black_box(solve(black_box(p), o));
                     }
                 })
             });
-            g.bench_function(format!("{label} / warm, whole cycle"), |b| {
+            g.bench_function(format!("{label} warm cycle"), |b| {
                 b.iter(|| {
                     let mut s = Solver::new();
                     for p in &ps {
@@ -189,16 +191,13 @@ fn cycle(c: &mut Criterion) {
                     let _ = before.solve(p, o);
                 }
                 let p = ps[hard];
-                g.bench_function(
-                    format!("{label} / hardest tick {hard} ({hard_steps} steps) warm"),
-                    |b| {
-                        b.iter(|| {
-                            let mut s = before;
-                            s.solve(black_box(&p), o)
-                        })
-                    },
-                );
-                g.bench_function(format!("{label} / hardest tick {hard} cold"), |b| {
+                g.bench_function(format!("{label} tick {hard} warm"), |b| {
+                    b.iter(|| {
+                        let mut s = before;
+                        s.solve(black_box(&p), o)
+                    })
+                });
+                g.bench_function(format!("{label} tick {hard} cold"), |b| {
                     b.iter(|| solve(black_box(&p), o))
                 });
             }

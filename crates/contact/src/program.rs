@@ -45,11 +45,9 @@ pub(crate) struct Program {
     pub shift: [Real; 3],
     /// Whether `x[SHIFT] > 0` is a constraint.
     pub shift_floor: bool,
-    /// A full quadratic term `1/2 x' Q x + q' x` (`min-torque`), when
-    /// `has_q`.
-    pub qmat: MatN,
-    pub qlin: VecN,
-    pub has_q: bool,
+    /// A full quadratic term `1/2 x' Q x + q' x` (`min-torque`); `None`
+    /// costs no zeroing of its 2.9 kB.
+    pub q: Option<(MatN, VecN)>,
 }
 
 impl Program {
@@ -91,8 +89,8 @@ impl Program {
         for k in 0..NV {
             f += 0.5 * self.quad[k] * x[k] * x[k];
         }
-        if self.has_q {
-            f += 0.5 * x.dot(&(self.qmat * x)) + self.qlin.dot(x);
+        if let Some((qm, ql)) = &self.q {
+            f += 0.5 * x.dot(&(qm * x)) + ql.dot(x);
         }
         f
     }
@@ -135,9 +133,9 @@ impl Program {
             }
         }
         g[SHIFT] += tau * self.lin;
-        if self.has_q {
-            *g += (self.qmat * x + self.qlin) * tau;
-            *h += self.qmat * tau;
+        if let Some((qm, ql)) = &self.q {
+            *g += (qm * x + ql) * tau;
+            *h += qm * tau;
         }
         for c in &self.cones[..self.ncones] {
             let n = self.normal(x, c.foot);

@@ -459,9 +459,7 @@ fn program(p: &ContactProblem, s: &Setup, var: Variant, kind: Kind) -> Program {
         base: [0.0; 3],
         shift: [0.0; 3],
         shift_floor: false,
-        qmat: MatN::zeros(),
-        qlin: VecN::zeros(),
-        has_q: false,
+        q: None,
     };
     let (quad, shift_on) = match kind {
         Kind::MinNorm { .. } => (1.0, false),
@@ -821,8 +819,11 @@ pub enum Path {
 
 /// A contact solver that keeps the last solution's balance multipliers to
 /// start the next call from (a controller calls it once per tick with a
-/// problem close to the last one). Allocation-free, `Copy`, 56 bytes of
-/// state: one per robot, kept across ticks.
+/// problem close to the last one). Allocation-free, `Copy`, a few dozen
+/// bytes of state: one per robot, kept across ticks. After a tick with a
+/// limit active the next call starts with the Newton method from those
+/// multipliers (no factorisation); after one without, with the closed form
+/// (one 6 x 6 Cholesky), then the Newton method from the multipliers.
 ///
 /// [`Solver::solve`] gives the same results as [`solve`] (the same optimum to
 /// round-off, the same falls); only the cost differs.
@@ -847,6 +848,9 @@ pub struct Solver {
     /// The balance multipliers of the last Newton or closed-form solution,
     /// unscaled, about the world origin: `(force part N, moment part N/m)`.
     warm: Option<[Real; 6]>,
+    /// Whether a limit was active there: only then does the next call start
+    /// with the Newton method (otherwise with the cheaper closed form).
+    active: bool,
     path: Option<Path>,
 }
 
@@ -855,6 +859,7 @@ impl Solver {
     pub const fn new() -> Self {
         Self {
             warm: None,
+            active: false,
             path: None,
         }
     }
@@ -908,14 +913,17 @@ impl Solver {
             warm: true,
         });
         self.store(&s, &nt.lambda);
+        // Whether a limit is active: the closed form's test (`A' lambda` is
+        // the closed form's point when no limit is).
+        let iterative = !meets(&prog, &(s.ln.rows.transpose() * nt.lambda));
+        self.active = iterative;
         let (feet, residual) = results(p, &s, &nt.x);
         Some(Solution {
             feet,
             residual,
             line_moment: line_moment(p, &s),
             safety_factor: None,
-            // Whether a limit is active: the closed form's test.
-            iterative: !meets(&prog, &(s.ln.rows.transpose() * nt.lambda)),
+            iterative,
         })
     }
 
@@ -950,6 +958,7 @@ impl Solver {
             return Err(Error::TorqueData);
         }
         if objective == Objective::MinNorm
+            && self.active
             && let Some(sol) = self.warm_min_norm(p)
         {
             return Ok(sol);
@@ -981,6 +990,7 @@ impl Solver {
                     self.path = Some(Path::ClosedForm);
                     let l = s.ln.lambda;
                     self.store(&s, &l);
+                    self.active = false;
                     (s.ln.x, false, None)
                 } else {
                     let warm = self.start(&s);
@@ -993,6 +1003,7 @@ impl Solver {
                             warm: warm.is_some(),
                         });
                         self.store(&s, &nt.lambda);
+                        self.active = true;
                         (nt.x, true, None)
                     } else {
                         self.warm = None;
@@ -1226,9 +1237,10 @@ pub fn solve_min_torque(
                 prog.quad[k] = MIN_TORQUE_DELTA;
             }
         }
-        prog.has_q = true;
-        prog.qmat = g.transpose() * g * (2.0 * w);
-        prog.qlin = g.transpose() * t * (-2.0 * w);
+        prog.q = Some((
+            g.transpose() * g * (2.0 * w),
+            g.transpose() * t * (-2.0 * w),
+        ));
         let Ok(mut x) = phase1(p, &s, Variant::default(), theta) else {
             return Err(Error::Falls(classify(p, &s)));
         };

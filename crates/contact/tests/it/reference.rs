@@ -521,6 +521,7 @@ fn kkt_check_survives_clustered_singular_values() {
 /// problems (fixed seed) every feasible `min-norm` problem with an active
 /// limit is solved by the Newton method, never the barrier fallback, and a
 /// warm start from a nearby problem's solution gives the same optimum.
+/// (And min-torque's limit-active path is exercised: more than 100 times.)
 #[test]
 fn newton_solves_every_feasible_limit_active_problem() {
     use proptest::strategy::ValueTree;
@@ -532,6 +533,7 @@ fn newton_solves_every_feasible_limit_active_problem() {
     );
     let strategy = problem_strategy();
     let (mut newton, mut barrier, mut closed, mut falls, mut steps_max) = (0, 0, 0, 0, 0);
+    let mut torque_iterative = 0;
     for _ in 0..2000 {
         let p = strategy.new_tree(&mut runner).unwrap().current();
         let mut solver = Solver::new();
@@ -571,7 +573,16 @@ fn newton_solves_every_feasible_limit_active_problem() {
             },
             Err(_) => falls += 1,
         }
+        let legs = legs_strategy().new_tree(&mut runner).unwrap().current();
+        if let Ok(s) = solve_min_torque(&p, &legs) {
+            torque_iterative += usize::from(s.iterative);
+        }
     }
+    eprintln!("min-torque with a limit active: {torque_iterative}");
+    assert!(
+        torque_iterative > 100,
+        "min-torque's barrier path: {torque_iterative}"
+    );
     eprintln!(
         "closed form {closed}, newton {newton} (at most {steps_max} steps), barrier {barrier}, falls {falls}"
     );
