@@ -823,7 +823,8 @@ pub enum Path {
 /// bytes of state: one per robot, kept across ticks. After a tick with a
 /// limit active the next call starts with the Newton method from those
 /// multipliers (no factorisation); after one without, with the closed form
-/// (one 6 x 6 Cholesky), then the Newton method from the multipliers.
+/// (one 6 x 6 Cholesky), then the Newton method from the multipliers. A
+/// change of the feet on the surface (a phase boundary) starts cold.
 ///
 /// [`Solver::solve`] gives the same results as [`solve`] (the same optimum to
 /// round-off, the same falls); only the cost differs.
@@ -851,6 +852,8 @@ pub struct Solver {
     /// Whether a limit was active there: only then does the next call start
     /// with the Newton method (otherwise with the cheaper closed form).
     active: bool,
+    /// The feet on the surface there: a warm start needs the same.
+    feet: [bool; MAX_FEET],
     path: Option<Path>,
 }
 
@@ -860,6 +863,7 @@ impl Solver {
         Self {
             warm: None,
             active: false,
+            feet: [false; MAX_FEET],
             path: None,
         }
     }
@@ -938,10 +942,18 @@ impl Solver {
         let f = (lf - lm.cross(&p0)) * s.fs;
         let m = lm * s.fs;
         self.warm = Some([f.x, f.y, f.z, m.x, m.y, m.z]);
+        for i in 0..MAX_FEET {
+            self.feet[i] = s.idx[..s.n].contains(&i);
+        }
     }
 
     fn start(&self, s: &Setup) -> Option<Vec6> {
         let w = self.warm?;
+        for i in 0..MAX_FEET {
+            if self.feet[i] != s.idx[..s.n].contains(&i) {
+                return None;
+            }
+        }
         if !s.ln.plain {
             return None;
         }
@@ -959,6 +971,7 @@ impl Solver {
         }
         if objective == Objective::MinNorm
             && self.active
+            && self.feet == feet_on(p)
             && let Some(sol) = self.warm_min_norm(p)
         {
             return Ok(sol);
