@@ -38,3 +38,46 @@ fn solve_allocates_nothing() {
     assert_eq!(allocations, 0, "allocations in solve");
     assert!(iterative > 0, "the barrier path ran");
 }
+
+#[test]
+fn warm_solver_and_min_torque_allocate_nothing() {
+    use tripod_contact::{LegTorque, Matrix2, Path, Solver, solve_min_torque};
+    let c = cup(0.01, 3.5, 0.5);
+    let feet = [
+        foot(-0.1, -0.02, c),
+        foot(0.1, -0.02, c),
+        foot(0.0, 0.12, c),
+    ];
+    let ticks: Vec<_> = (0..20)
+        .map(|k| {
+            let com = Vec3::new(0.01 + 0.001 * k as f64, 0.04, 0.05);
+            problem(weight(0.3, com, WALL), feet, 1.5)
+        })
+        .collect();
+    let legs = [LegTorque {
+        jacobian: Matrix2::new(0.0, -0.1, 0.12, 0.05),
+        torque: [0.01, -0.02],
+    }; 3];
+    let mut solver = Solver::new();
+    let mut warm = 0;
+    let mut torque_iterative = 0;
+    let allocations = allocation_counter::measure(|| {
+        for p in &ticks {
+            let _ = std::hint::black_box(solver.solve(p, Objective::MinNorm));
+            warm += usize::from(matches!(
+                solver.last_path(),
+                Some(Path::Newton { warm: true, .. })
+            ));
+            if let Ok(s) = solve_min_torque(p, &legs) {
+                torque_iterative += usize::from(s.iterative);
+            }
+        }
+    })
+    .count_total;
+    assert_eq!(
+        allocations, 0,
+        "allocations in the warm solver or min-torque"
+    );
+    assert!(warm > 10, "warm Newton calls: {warm}");
+    assert!(torque_iterative > 0, "min-torque's barrier path ran");
+}
