@@ -14,7 +14,7 @@ const NK: usize = NV + 6;
 const NC: usize = 12;
 
 pub(crate) type VecN = SVector<Real, NV>;
-type MatN = SMatrix<Real, NV, NV>;
+pub(crate) type MatN = SMatrix<Real, NV, NV>;
 pub(crate) type Rows = SMatrix<Real, 6, NV>;
 pub(crate) type Vec6 = SVector<Real, 6>;
 
@@ -45,6 +45,9 @@ pub(crate) struct Program {
     pub shift: [Real; 3],
     /// Whether `x[SHIFT] > 0` is a constraint.
     pub shift_floor: bool,
+    /// A full quadratic term `1/2 x' Q x + q' x` (`min-torque`); `None`
+    /// costs no zeroing of its 2.9 kB.
+    pub q: Option<(MatN, VecN)>,
 }
 
 impl Program {
@@ -85,6 +88,9 @@ impl Program {
         let mut f = self.lin * x[SHIFT];
         for k in 0..NV {
             f += 0.5 * self.quad[k] * x[k] * x[k];
+        }
+        if let Some((qm, ql)) = &self.q {
+            f += 0.5 * x.dot(&(qm * x)) + ql.dot(x);
         }
         f
     }
@@ -127,6 +133,10 @@ impl Program {
             }
         }
         g[SHIFT] += tau * self.lin;
+        if let Some((qm, ql)) = &self.q {
+            *g += (qm * x + ql) * tau;
+            *h += qm * tau;
+        }
         for c in &self.cones[..self.ncones] {
             let n = self.normal(x, c.foot);
             let fz = 6 * c.foot + 2;
@@ -322,6 +332,10 @@ pub(crate) struct LeastNorm {
     pub dropped: [bool; 6],
     /// `b - A x`.
     pub residual: Vec6,
+    /// The multipliers of `rows`: `x = W^-1 rows' lambda`.
+    pub lambda: Vec6,
+    /// Whether `rows` are the balance rows themselves (not rotated).
+    pub plain: bool,
 }
 
 /// The weighted least-norm solution of `A x = b` with `W^-1 = diag(winv)`,
@@ -363,6 +377,8 @@ pub(crate) fn least_norm(a: &Rows, b: &Vec6, winv: &VecN) -> LeastNorm {
         rows_b,
         dropped,
         residual: b - a * x,
+        lambda: coef,
+        plain: false,
     }
 }
 
@@ -381,12 +397,15 @@ pub(crate) fn least_norm_cholesky(a: &Rows, b: &Vec6) -> Option<LeastNorm> {
     if pmin.is_nan() || pmin <= 1e-10 * dmax {
         return None;
     }
-    let x: VecN = a.transpose() * chol.solve(b);
+    let lambda = chol.solve(b);
+    let x: VecN = a.transpose() * lambda;
     Some(LeastNorm {
         x,
         rows: *a,
         rows_b: *b,
         dropped: [false; 6],
         residual: b - a * x,
+        lambda,
+        plain: true,
     })
 }

@@ -1,10 +1,11 @@
 //! The contact problem, its solution and the falls (`docs/stability.md`,
 //! sections 4 and 5).
 
+use crate::fast::{self, FootSet};
 use crate::program::{
-    Cone, LeastNorm, NV, Program, Rows, SHIFT, Vec6, VecN, least_norm, least_norm_cholesky,
+    Cone, LeastNorm, MatN, NV, Program, Rows, SHIFT, Vec6, VecN, least_norm, least_norm_cholesky,
 };
-use crate::{Contact, Error, Real, Vec2, Vec3, Wrench3};
+use crate::{Contact, Error, Matrix2, Real, Vec2, Vec3, Wrench3};
 
 /// At most this many feet.
 pub const MAX_FEET: usize = 3;
@@ -47,7 +48,32 @@ pub enum Objective {
     /// The largest safety factor: minimise `t` with the holding forces
     /// scaled by `t`; the solution carries [`Solution::safety_factor`].
     MaxMargin,
+    /// The smallest sum of the support legs' squared joint torques, then
+    /// the smallest `min-norm` cost among those (lexicographic): needs each
+    /// leg's Jacobian and torques, so it is solved by [`solve_min_torque`];
+    /// [`solve`] answers [`Error::TorqueData`].
+    MinTorque,
 }
+
+/// What `min-torque` needs of one support leg (`tripod_dynamics::FootInput`'s
+/// data).
+///
+/// # Frames
+/// `jacobian` maps joint rates to the foot's velocity in the axes of the
+/// problem's forces (`{W}`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LegTorque {
+    /// The foot's Jacobian `d foot / d q`, m/rad, columns `[hip, knee]`.
+    pub jacobian: Matrix2,
+    /// The leg's joint torques without the foot's part, N m, `[hip, knee]`.
+    pub torque: [Real; 2],
+}
+
+/// The weight `delta` of the `min-norm` cost against the torque cost in
+/// `min-torque` with a limit active: `w sum_i |tau_i|^2 + (delta / 2) (sum_i
+/// |f_i|^2 + |m_i|^2 / l_i^2)`, `w = 1 / L^2`, `L^2 = sum_i |J_i|_F^2 / (2
+/// n)` over the `n` support legs (`docs/stability.md`, section 4).
+pub const MIN_TORQUE_DELTA: Real = 1e-6;
 
 /// The robot's safety factor `s*`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -213,6 +239,8 @@ struct Variant {
 #[derive(Debug, Clone, Copy)]
 struct Setup {
     idx: [usize; MAX_FEET],
+    /// The feet's centroid, m: the moments are about it.
+    p0: Vec2,
     n: usize,
     /// Force scale, N: the unknowns are forces / `fs` and moments / (`fs l`).
     fs: Real,
@@ -277,6 +305,30 @@ fn setup(p: &ContactProblem, var: Variant) -> Setup {
 /// A'` when it has full rank (the rows are then not orthogonalised: only
 /// for the closed-form path).
 fn setup_with(p: &ContactProblem, var: Variant, fast: bool) -> Setup {
+    setup_rows(
+        p,
+        var,
+        if fast {
+            Factor::Cholesky
+        } else {
+            Factor::Eigen
+        },
+    )
+}
+
+/// How [`setup_rows`] solves the least-norm balance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Factor {
+    /// The eigen-decomposition (rows orthogonalised, dependent ones dropped).
+    Eigen,
+    /// Cholesky when `A` has full rank, else the eigen-decomposition.
+    Cholesky,
+    /// Not at all: the balance rows only (`ln.x`, `ln.lambda` zero), for a
+    /// warm Newton start.
+    None,
+}
+
+fn setup_rows(p: &ContactProblem, var: Variant, factor: Factor) -> Setup {
     let mut idx = [0; MAX_FEET];
     let mut n = 0;
     for i in 0..MAX_FEET {
@@ -356,12 +408,24 @@ fn setup_with(p: &ContactProblem, var: Variant, fast: bool) -> Setup {
             winv[k] = 1.0;
         }
     }
-    let ln = fast
-        .then(|| least_norm_cholesky(&a, &b))
-        .flatten()
-        .unwrap_or_else(|| least_norm(&a, &b, &winv));
+    let ln = match factor {
+        Factor::None => LeastNorm {
+            x: VecN::zeros(),
+            rows: a,
+            rows_b: b,
+            dropped: [false; 6],
+            residual: Vec6::zeros(),
+            lambda: Vec6::zeros(),
+            plain: true,
+        },
+        Factor::Cholesky => {
+            least_norm_cholesky(&a, &b).unwrap_or_else(|| least_norm(&a, &b, &winv))
+        }
+        Factor::Eigen => least_norm(&a, &b, &winv),
+    };
     Setup {
         idx,
+        p0,
         n,
         fs,
         ell,
@@ -395,6 +459,7 @@ fn program(p: &ContactProblem, s: &Setup, var: Variant, kind: Kind) -> Program {
         base: [0.0; 3],
         shift: [0.0; 3],
         shift_floor: false,
+        q: None,
     };
     let (quad, shift_on) = match kind {
         Kind::MinNorm { .. } => (1.0, false),
@@ -731,12 +796,308 @@ fn classify(p: &ContactProblem, s: &Setup) -> Fall {
     }
 }
 
+/// Which path a [`Solver`] call took.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Path {
+    /// No foot on the surface, or a balance with no solution (a tip).
+    Trivial,
+    /// The closed-form minimum-norm balance met every limit.
+    ClosedForm,
+    /// The semismooth Newton method converged in `steps` steps, started
+    /// from the previous call's multipliers when `warm`.
+    Newton {
+        /// Newton steps taken.
+        steps: usize,
+        /// Whether it started from the previous call's multipliers.
+        warm: bool,
+    },
+    /// The barrier method (`max-margin`, a fall's classification, or the
+    /// Newton method's fallback).
+    Barrier,
+}
+
+/// A contact solver that keeps the last solution's balance multipliers to
+/// start the next call from (a controller calls it once per tick with a
+/// problem close to the last one). Allocation-free, `Copy`, about 90
+/// bytes of state: one per robot, kept across ticks. After a tick with a
+/// limit active the next call starts with the Newton method from those
+/// multipliers (no factorisation); after one without, with the closed form
+/// (one 6 x 6 Cholesky), then the Newton method from the multipliers. A
+/// change of the feet on the surface (a phase boundary) starts cold.
+///
+/// [`Solver::solve`] gives the same results as [`solve`] (the same optimum to
+/// round-off, the same falls); only the cost differs.
+///
+/// # Example
+/// ```
+/// use tripod_contact::{Contact, ContactProblem, Foot, Objective, Solver, Vec2, Vec3, Wrench3};
+/// let foot = |x: f64| Foot { position: Vec2::new(x, 0.0), contact: Contact::IDEAL_POINT, in_contact: true };
+/// let mut solver = Solver::new();
+/// for k in 0..3 {
+///     let p = ContactProblem {
+///         required: Wrench3 { force: Vec3::new(0.0, 1.0 + 0.01 * k as f64, 0.0), moment: Vec3::zeros() },
+///         feet: [foot(-0.1), foot(0.1), Foot::default()],
+///         safety_factor: 1.5,
+///     };
+///     let s = solver.solve(&p, Objective::MinNorm).unwrap();
+///     assert!((s.feet[1].force.y - (0.5 + 0.005 * k as f64)).abs() < 1e-15);
+/// }
+/// ```
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Solver {
+    /// The balance multipliers of the last Newton or closed-form solution,
+    /// unscaled, about the world origin: `(force part N, moment part N/m)`.
+    warm: Option<[Real; 6]>,
+    /// Whether a limit was active there: only then does the next call start
+    /// with the Newton method (otherwise with the cheaper closed form).
+    active: bool,
+    /// The feet on the surface there: a warm start needs the same.
+    feet: [bool; MAX_FEET],
+    path: Option<Path>,
+}
+
+impl Solver {
+    /// A solver with no previous solution (its first call is a cold one).
+    pub const fn new() -> Self {
+        Self {
+            warm: None,
+            active: false,
+            feet: [false; MAX_FEET],
+            path: None,
+        }
+    }
+
+    /// Forgets the previous solution: the next call is a cold one.
+    pub fn reset(&mut self) {
+        self.warm = None;
+    }
+
+    /// The path the last call took (`None` before the first call, or after
+    /// an input error).
+    pub fn last_path(&self) -> Option<Path> {
+        self.path
+    }
+
+    /// Like [`solve`], started from the previous call's solution.
+    ///
+    /// # Errors
+    /// Those of [`solve`].
+    pub fn solve(&mut self, p: &ContactProblem, objective: Objective) -> Result<Solution, Error> {
+        self.path = None;
+        let r = self.solve_inner(p, objective);
+        if r.is_err() {
+            self.warm = None;
+        }
+        r
+    }
+
+    /// `min-norm` by the Newton method from the previous multipliers
+    /// alone, with no factorisation of the balance: `None` (nothing
+    /// changed) when there are none or it does not converge.
+    fn warm_min_norm(&mut self, p: &ContactProblem) -> Option<Solution> {
+        self.warm?;
+        let s = setup_rows(p, Variant::default(), Factor::None);
+        if s.n == 0 {
+            return None;
+        }
+        let start = self.start(&s)?;
+        let theta = 1.0 / p.safety_factor;
+        let sets = foot_sets(p, &s, theta);
+        let nt = fast::newton(&s.ln.rows, &s.ln.rows_b, &sets, start);
+        if !nt.converged || !nt.x.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
+        if !meets(&prog, &nt.x) {
+            return None;
+        }
+        self.path = Some(Path::Newton {
+            steps: nt.steps,
+            warm: true,
+        });
+        self.store(&s, &nt.lambda);
+        // Whether a limit is active: the closed form's test (`A' lambda` is
+        // the closed form's point when no limit is).
+        let iterative = !meets(&prog, &(s.ln.rows.transpose() * nt.lambda));
+        self.active = iterative;
+        let (feet, residual) = results(p, &s, &nt.x);
+        Some(Solution {
+            feet,
+            residual,
+            line_moment: line_moment(p, &s),
+            safety_factor: None,
+            iterative,
+        })
+    }
+
+    fn store(&mut self, s: &Setup, lambda: &Vec6) {
+        if !s.ln.plain {
+            self.warm = None;
+            return;
+        }
+        let lf = Vec3::new(lambda[0], lambda[1], lambda[2]);
+        let lm = Vec3::new(lambda[3], lambda[4], lambda[5]);
+        let p0 = Vec3::new(s.p0.x, s.p0.y, 0.0);
+        let f = (lf - lm.cross(&p0)) * s.fs;
+        let m = lm * s.fs;
+        self.warm = Some([f.x, f.y, f.z, m.x, m.y, m.z]);
+        for i in 0..MAX_FEET {
+            self.feet[i] = s.idx[..s.n].contains(&i);
+        }
+    }
+
+    fn start(&self, s: &Setup) -> Option<Vec6> {
+        let w = self.warm?;
+        for i in 0..MAX_FEET {
+            if self.feet[i] != s.idx[..s.n].contains(&i) {
+                return None;
+            }
+        }
+        if !s.ln.plain {
+            return None;
+        }
+        let lm = Vec3::new(w[3], w[4], w[5]) / s.fs;
+        let p0 = Vec3::new(s.p0.x, s.p0.y, 0.0);
+        let lf = Vec3::new(w[0], w[1], w[2]) / s.fs + lm.cross(&p0);
+        let l = Vec6::new(lf.x, lf.y, lf.z, lm.x, lm.y, lm.z);
+        l.iter().all(|v| v.is_finite()).then_some(l)
+    }
+
+    fn solve_inner(&mut self, p: &ContactProblem, objective: Objective) -> Result<Solution, Error> {
+        check(p)?;
+        if objective == Objective::MinTorque {
+            return Err(Error::TorqueData);
+        }
+        if objective == Objective::MinNorm
+            && self.active
+            && self.feet == feet_on(p)
+            && let Some(sol) = self.warm_min_norm(p)
+        {
+            return Ok(sol);
+        }
+        let mut s = setup_with(p, Variant::default(), objective == Objective::MinNorm);
+        if s.n == 0 {
+            if p.required.force.norm() + p.required.moment.norm() > 0.0 {
+                return Err(Error::NoContact);
+            }
+            self.path = Some(Path::Trivial);
+            return Ok(Solution {
+                feet: [FootResult::default(); MAX_FEET],
+                residual: p.required,
+                line_moment: None,
+                safety_factor: (objective == Objective::MaxMargin)
+                    .then_some(SafetyFactor::Unlimited),
+                iterative: false,
+            });
+        }
+        if let Some(fall) = unbalanced(p, &s) {
+            self.path = Some(Path::Trivial);
+            return Err(Error::Falls(fall));
+        }
+        let theta = 1.0 / p.safety_factor;
+        let (x, iterative, margin) = match objective {
+            Objective::MinNorm => {
+                let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
+                if meets(&prog, &s.ln.x) {
+                    self.path = Some(Path::ClosedForm);
+                    let l = s.ln.lambda;
+                    self.store(&s, &l);
+                    self.active = false;
+                    (s.ln.x, false, None)
+                } else {
+                    let warm = self.start(&s);
+                    let sets = foot_sets(p, &s, theta);
+                    let nt =
+                        fast::newton(&s.ln.rows, &s.ln.rows_b, &sets, warm.unwrap_or(s.ln.lambda));
+                    if nt.converged && meets(&prog, &nt.x) {
+                        self.path = Some(Path::Newton {
+                            steps: nt.steps,
+                            warm: warm.is_some(),
+                        });
+                        self.store(&s, &nt.lambda);
+                        self.active = true;
+                        (nt.x, true, None)
+                    } else {
+                        self.warm = None;
+                        self.path = Some(Path::Barrier);
+                        // The barrier path needs the orthogonalised rows.
+                        s = setup(p, Variant::default());
+                        let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
+                        let Ok(mut x) = phase1(p, &s, Variant::default(), theta) else {
+                            return Err(Error::Falls(classify(p, &s)));
+                        };
+                        if !prog.barrier(&mut x, GAP, &|_| false) {
+                            return Err(Error::Solver);
+                        }
+                        (x, true, None)
+                    }
+                }
+            }
+            Objective::MinTorque => return Err(Error::TorqueData),
+            Objective::MaxMargin => {
+                self.path = Some(Path::Barrier);
+                let Some((t, x)) = max_margin(p, &s) else {
+                    return Err(Error::Falls(classify(p, &s)));
+                };
+                if t > theta * (1.0 + 1e-9) {
+                    return Err(Error::Falls(classify(p, &s)));
+                }
+                (x, true, Some(margin_of(t)))
+            }
+        };
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(Error::Solver);
+        }
+        let (feet, residual) = results(p, &s, &x);
+        Ok(Solution {
+            feet,
+            residual,
+            line_moment: line_moment(p, &s),
+            safety_factor: margin,
+            iterative,
+        })
+    }
+}
+
+/// The feet's admissible sets of `min-norm` at `theta` (scaled), for the
+/// Newton method.
+fn foot_sets(p: &ContactProblem, s: &Setup, theta: Real) -> [FootSet; MAX_FEET] {
+    let mut sets = [FootSet::default(); MAX_FEET];
+    for &i in &s.idx[..s.n] {
+        let c = &p.feet[i].contact;
+        let set = &mut sets[i];
+        set.on = true;
+        if !c.limited() {
+            continue;
+        }
+        set.limited = true;
+        set.h = theta * c.holding / s.fs;
+        if c.mu.is_finite() {
+            set.groups[set.ng] = (0, 2, c.mu);
+            set.ng += 1;
+        }
+        if s.tilt[i] {
+            set.groups[set.ng] = (3, 2, c.tilt_arm / s.ell[i]);
+            set.ng += 1;
+        }
+        if s.twist[i] {
+            set.groups[set.ng] = (5, 1, c.twist_arm / s.ell[i]);
+            set.ng += 1;
+        }
+    }
+    sets
+}
+
 /// Shares the required wrench among the feet on the surface under
 /// `objective`, within every foot's limits at the problem's safety factor.
 ///
 /// The closed-form minimum-norm balance is returned when it meets every
-/// limit; otherwise the barrier method runs (`docs/stability.md`,
-/// section 4). Allocates nothing.
+/// limit; otherwise a semismooth Newton method on the six balance
+/// multipliers runs, and the barrier method when that does not converge in
+/// 30 steps, for `max-margin` and to classify a fall (`docs/stability.md`,
+/// section 4). A cold call: [`Solver`] starts from the previous solution.
+/// Allocates nothing.
 ///
 /// Fails with [`Error::NonFinite`] or [`Error::Parameter`] for bad input,
 /// [`Error::NoContact`] when no foot is on the surface but a wrench is
@@ -758,63 +1119,7 @@ fn classify(p: &ContactProblem, s: &Setup) -> Fall {
 /// assert!((s.feet[0].force.y - 0.5).abs() < 1e-15);
 /// ```
 pub fn solve(p: &ContactProblem, objective: Objective) -> Result<Solution, Error> {
-    check(p)?;
-    let mut s = setup_with(p, Variant::default(), objective == Objective::MinNorm);
-    if s.n == 0 {
-        if p.required.force.norm() + p.required.moment.norm() > 0.0 {
-            return Err(Error::NoContact);
-        }
-        return Ok(Solution {
-            feet: [FootResult::default(); MAX_FEET],
-            residual: p.required,
-            line_moment: None,
-            safety_factor: (objective == Objective::MaxMargin).then_some(SafetyFactor::Unlimited),
-            iterative: false,
-        });
-    }
-    if let Some(fall) = unbalanced(p, &s) {
-        return Err(Error::Falls(fall));
-    }
-    let theta = 1.0 / p.safety_factor;
-    let (x, iterative, margin) = match objective {
-        Objective::MinNorm => {
-            let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
-            if meets(&prog, &s.ln.x) {
-                (s.ln.x, false, None)
-            } else {
-                // The barrier path needs the orthogonalised rows.
-                s = setup(p, Variant::default());
-                let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
-                let Ok(mut x) = phase1(p, &s, Variant::default(), theta) else {
-                    return Err(Error::Falls(classify(p, &s)));
-                };
-                if !prog.barrier(&mut x, GAP, &|_| false) {
-                    return Err(Error::Solver);
-                }
-                (x, true, None)
-            }
-        }
-        Objective::MaxMargin => {
-            let Some((t, x)) = max_margin(p, &s) else {
-                return Err(Error::Falls(classify(p, &s)));
-            };
-            if t > theta * (1.0 + 1e-9) {
-                return Err(Error::Falls(classify(p, &s)));
-            }
-            (x, true, Some(margin_of(t)))
-        }
-    };
-    if !x.iter().all(|v| v.is_finite()) {
-        return Err(Error::Solver);
-    }
-    let (feet, residual) = results(p, &s, &x);
-    Ok(Solution {
-        feet,
-        residual,
-        line_moment: line_moment(p, &s),
-        safety_factor: margin,
-        iterative,
-    })
+    Solver::new().solve(p, objective)
 }
 
 /// The robot's safety factor `s*` alone (the [`Objective::MaxMargin`]
@@ -833,4 +1138,139 @@ pub fn safety_factor(p: &ContactProblem) -> Result<Option<SafetyFactor>, Error> 
         return Ok(None);
     }
     Ok(max_margin(p, &s).map(|(t, _)| margin_of(t)))
+}
+
+/// The torque map of the support legs in the scaled unknowns: `tau_i / fs =
+/// t_i - G_i x` (rows `2k, 2k + 1` for the `k`-th foot on the surface),
+/// and the weight `w = 1 / L^2`.
+fn torque_map(s: &Setup, legs: &[LegTorque; MAX_FEET]) -> (Rows, Vec6, Real) {
+    let mut g = Rows::zeros();
+    let mut t = Vec6::zeros();
+    let mut j2 = 0.0;
+    for (k, &i) in s.idx[..s.n].iter().enumerate() {
+        let jac = &legs[i].jacobian;
+        j2 += jac.norm_squared();
+        for r in 0..2 {
+            // tau = tau0 - J' f - [1, 1] m_z.
+            g[(2 * k + r, 6 * i)] = jac[(0, r)];
+            g[(2 * k + r, 6 * i + 1)] = jac[(1, r)];
+            if s.twist[i] {
+                g[(2 * k + r, 6 * i + 5)] = s.ell[i];
+            }
+            t[2 * k + r] = legs[i].torque[r] / s.fs;
+        }
+    }
+    let l2 = (j2 / (2.0 * s.n as Real)).max(1e-12);
+    (g, t, 1.0 / l2)
+}
+
+/// Shares the required wrench among the feet under `min-torque`
+/// ([`Objective::MinTorque`]): the support legs' joint torques `tau_i =
+/// tau0_i - J_i^T f_t,i - [1, 1]^T m_iz` as small as possible in the sum of
+/// squares, then the `min-norm` cost as small as possible among those (the
+/// out-of-plane block costs no motor torque: it takes its minimum norm),
+/// within every foot's limits (`docs/stability.md`, section 4).
+///
+/// With no limit active this is exact and closed-form (the torque least
+/// squares on the balance's null space, its minimum-norm solution); with a
+/// limit active the barrier method minimises `w sum |tau_i|^2 +
+/// (MIN_TORQUE_DELTA / 2) min-norm` ([`MIN_TORQUE_DELTA`]). `legs[i]` is
+/// read for the feet on the surface only. Allocates nothing.
+///
+/// # Errors
+/// Those of [`solve`], and [`Error::NonFinite`] for a support leg's
+/// non-finite Jacobian or torque.
+pub fn solve_min_torque(
+    p: &ContactProblem,
+    legs: &[LegTorque; MAX_FEET],
+) -> Result<Solution, Error> {
+    check(p)?;
+    for (f, l) in p.feet.iter().zip(legs) {
+        if f.in_contact
+            && !(l.jacobian.iter().all(|v| v.is_finite()) && l.torque.iter().all(|v| v.is_finite()))
+        {
+            return Err(Error::NonFinite {
+                what: "leg Jacobian or torque",
+            });
+        }
+    }
+    let s = setup(p, Variant::default());
+    if s.n == 0 {
+        return Solver::new().solve(p, Objective::MinNorm);
+    }
+    if let Some(fall) = unbalanced(p, &s) {
+        return Err(Error::Falls(fall));
+    }
+    let theta = 1.0 / p.safety_factor;
+    let (g, t, w) = torque_map(&s, legs);
+    // The balance's null space: P = I - sum_k r_k r_k' / |r_k|^2 over the
+    // kept (orthogonal) rows, on the active unknowns.
+    let mut proj = MatN::zeros();
+    for k in 0..NV {
+        if s.active[k] {
+            proj[(k, k)] = 1.0;
+        }
+    }
+    for r in 0..6 {
+        if s.ln.dropped[r] {
+            continue;
+        }
+        let row = s.ln.rows.row(r).transpose();
+        let nn = row.norm_squared();
+        if nn > 0.0 {
+            proj -= row * row.transpose() / nn;
+        }
+    }
+    // x = x_p + P G' (G P G')^+ (t - G x_p): the torque least squares on the
+    // null space, its minimum-norm solution.
+    let gp = g * proj;
+    let m = gp * g.transpose();
+    let eig = nalgebra::SymmetricEigen::new(m);
+    let lmax = eig
+        .eigenvalues
+        .iter()
+        .fold(0.0 as Real, |a, &v| a.max(v.abs()));
+    let r = t - g * s.ln.x;
+    let ur = eig.eigenvectors.transpose() * r;
+    let mut c = Vec6::zeros();
+    for k in 0..6 {
+        let l = eig.eigenvalues[k];
+        if l > 1e-12 * lmax && l > 0.0 {
+            c[k] = ur[k] / l;
+        }
+    }
+    let x0: VecN = s.ln.x + gp.transpose() * (eig.eigenvectors * c);
+    let x0 = program(p, &s, Variant::default(), Kind::MinNorm { theta }).project(&x0);
+    let mut prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
+    let (x, iterative) = if meets(&prog, &x0) {
+        (x0, false)
+    } else {
+        for k in 0..NV {
+            if s.active[k] {
+                prog.quad[k] = MIN_TORQUE_DELTA;
+            }
+        }
+        prog.q = Some((
+            g.transpose() * g * (2.0 * w),
+            g.transpose() * t * (-2.0 * w),
+        ));
+        let Ok(mut x) = phase1(p, &s, Variant::default(), theta) else {
+            return Err(Error::Falls(classify(p, &s)));
+        };
+        if !prog.barrier(&mut x, GAP, &|_| false) {
+            return Err(Error::Solver);
+        }
+        (x, true)
+    };
+    if !x.iter().all(|v| v.is_finite()) {
+        return Err(Error::Solver);
+    }
+    let (feet, residual) = results(p, &s, &x);
+    Ok(Solution {
+        feet,
+        residual,
+        line_moment: line_moment(p, &s),
+        safety_factor: None,
+        iterative,
+    })
 }
