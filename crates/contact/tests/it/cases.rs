@@ -194,6 +194,7 @@ proptest! {
             required: Wrench { force: Vec2::new(fx, fy), moment: mz },
             support,
             feet: [0, 1, 2].map(|i| FootInput { position: pos[i], jacobian: j[i], torque: [tau[2 * i], tau[2 * i + 1]] }),
+            load: [1.0; 3],
         };
         let want = solve_reactions(ReactionRule::MinTorque, &planar).unwrap();
         prop_assume!(want.residual.force.norm() + want.residual.moment.abs() < 1e-9);
