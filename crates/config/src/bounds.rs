@@ -160,6 +160,29 @@ pub const BLEND_K: Bound = Bound {
 pub const DIRECTION: Bound = Bound::closed(-1e3, 1e3, "");
 /// The least length of `gait.direction` before it is normalised.
 pub const DIRECTION_NORM_MIN: f64 = 1e-6;
+// --- Paths (issue 12, `docs/gait.md` "Paths") ---
+/// `path.length` of a line (absent: unbounded).
+pub const PATH_LENGTH: Bound = Bound::closed(1e-4, 1e4, "m");
+/// `path.radius` of an arc, `path.blend_radius` of a polyline.
+pub const PATH_RADIUS: Bound = Bound::closed(1e-3, 1e3, "m");
+/// `path.sweep_deg` of an arc: more than 0, up to ten turns.
+pub const SWEEP_DEG: Bound = Bound {
+    min: End::Open(0.0),
+    ..Bound::closed(0.0, 3600.0, "deg")
+};
+/// Each coordinate of `path.points[i]` (world frame).
+pub const PATH_POINT: Bound = POSITION;
+/// The most waypoints in `path.points`.
+pub const PATH_POINTS_MAX: usize = 1000;
+/// The abscissa of `path.heading_points[i][1]`: arc length (m) or time (s).
+pub const HEADING_AT: Bound = Bound::closed(0.0, 1e6, "m or s");
+/// The heading of `path.heading_points[i][2]`.
+pub const HEADING_DEG: Bound = Bound::closed(-3600.0, 3600.0, "deg");
+/// `path.foothold_radius`: the foothold search disc (0: the nominal point).
+pub const FOOTHOLD_RADIUS: Bound = Bound::closed(0.0, 1.0, "m");
+/// The default `path.foothold_radius`, m.
+pub const FOOTHOLD_RADIUS_DEFAULT: f64 = 0.015;
+
 /// Each component of `dynamics.gravity`.
 pub const GRAVITY: Bound = Bound::closed(-100.0, 100.0, "m/s^2");
 // --- Contact and surface (issue 11, `docs/stability.md`) ---
@@ -217,6 +240,18 @@ pub const MOTORS: &[(&str, Bound)] = &[
     ("motors.*.speed_s_per_60deg", MOTOR_S_PER_60DEG),
     ("motors.*.gear_ratio", GEAR_RATIO),
     ("motors.*.efficiency", EFFICIENCY),
+];
+
+/// The bounds of the optional `[path]` section, with their keys (kept
+/// apart from [`ALL`], whose ranges the paper config states).
+pub const PATH: &[(&str, Bound)] = &[
+    ("path.length", PATH_LENGTH),
+    ("path.radius, path.blend_radius", PATH_RADIUS),
+    ("path.sweep_deg", SWEEP_DEG),
+    ("path.points[i][j], path.direction[i]", PATH_POINT),
+    ("path.heading_points[i][1]", HEADING_AT),
+    ("path.heading_points[i][2]", HEADING_DEG),
+    ("path.foothold_radius", FOOTHOLD_RADIUS),
 ];
 
 /// The most characters of the robot's `name`.
@@ -280,7 +315,7 @@ mod tests {
 
     #[test]
     fn ends_are_as_stated() {
-        for (_, b) in ALL.iter().chain(MOTORS) {
+        for (_, b) in ALL.iter().chain(MOTORS).chain(PATH) {
             let [lo, hi] = b.extremes();
             assert!(b.contains(lo) && b.contains(hi), "{b:?}");
             assert!(!b.contains(lo.next_down()), "{b:?}");

@@ -74,6 +74,67 @@ pub(crate) struct RawConfig {
     /// Issue 11: the surface and the stability analysis (absent: none).
     pub surface: Option<RawSurface>,
     pub motors: Option<S<RawMotors>>,
+    /// Issue 12: the CG's path, the heading, the footholds (absent: the
+    /// straight climb along `gait.direction`).
+    pub path: Option<S<RawPath>>,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawPathKind {
+    Line,
+    Arc,
+    Polyline,
+    Spline,
+    Spot,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawTurn {
+    Left,
+    Right,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawHeading {
+    Tangent,
+    Fixed,
+    Schedule,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawAlong {
+    Arc,
+    Time,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RawFootholds {
+    Given,
+    Auto,
+}
+
+/// `[path]` (issue 12, docs/gait.md "Paths").
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawPath {
+    pub kind: S<RawPathKind>,
+    pub direction: Option<S<Arr<2>>>,
+    pub length: Option<S<Real>>,
+    pub radius: Option<S<Real>>,
+    pub sweep_deg: Option<S<Real>>,
+    pub turn: Option<S<RawTurn>>,
+    pub points: Option<S<Vec<S<Arr<2>>>>>,
+    pub blend_radius: Option<S<Real>>,
+    pub heading: Option<S<RawHeading>>,
+    pub heading_along: Option<S<RawAlong>>,
+    pub heading_points: Option<S<Vec<S<Arr<2>>>>>,
+    pub footholds: Option<S<RawFootholds>>,
+    pub foothold_radius: Option<S<Real>>,
 }
 
 #[derive(Deserialize)]

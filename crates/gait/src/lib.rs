@@ -36,7 +36,9 @@
 //! one, not the other way round.)
 
 pub use tripod_geometry::{Named, Real, Vec2, Vec3};
+use tripod_geometry::perp;
 use tripod_kinematics::{Branch, BranchChoice, JointAngles, LegPose, Robot};
+pub use tripod_path::{Along, Heading, HeadingState, Path, PathPoint, Side};
 use tripod_trajectory::Lspb;
 
 /// How joints move between the stage-boundary poses.
@@ -74,8 +76,50 @@ pub struct GaitParams {
     pub swing_order: [usize; 3],
     /// LSPB blend factor `K > 1`.
     pub blend_k: Real,
-    /// Unit direction of the body's path in the world frame.
+    /// Unit direction of the body's path in the world frame (the straight
+    /// climb without a [`PathPlan`]; with one, the path's start direction).
     pub direction: Vec2,
+    /// The path, heading and footholds (`[path]`, issue 12); `None`: the
+    /// straight climb along `direction` with the given footholds and a
+    /// trunk that never turns, as before.
+    pub path: Option<PathPlan>,
+}
+
+/// A path for the CG with the trunk's heading and the foothold rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathPlan {
+    /// The CG's path; it must start at the start's CG.
+    pub path: Path,
+    /// The trunk's yaw along it.
+    pub heading: Heading,
+    /// How the feet's footholds are found.
+    pub footholds: Footholds,
+}
+
+/// How the footholds are found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Footholds {
+    /// The start's feet moved by one stroke along the line per step (the
+    /// paper's; straight lines only).
+    Given,
+    /// Chosen by tripod (gait.md "Footholds"): the point of the disc of
+    /// `radius` m around the nominal foothold that maximises the smallest
+    /// workspace margin over the step's swing and the support period after
+    /// it.
+    Auto {
+        /// The search disc's radius, m.
+        radius: Real,
+    },
+}
+
+impl Footholds {
+    /// `given` or `auto`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Footholds::Given => "given",
+            Footholds::Auto { .. } => "auto",
+        }
+    }
 }
 
 /// Where the robot starts.
@@ -152,6 +196,25 @@ pub enum Error {
         /// The branch it should be on.
         branch: Branch,
     },
+    /// The path cannot be used with these settings.
+    #[error("path: {0}")]
+    Path(String),
+    /// The path is shorter than the motion asked for.
+    #[error(
+        "the path is {length} m long, but {cycles} cycle(s) of gait.stroke = {stroke} m need {needed} m (allowed: at most {most} cycle(s))"
+    )]
+    PathTooShort {
+        /// The path's length, m.
+        length: Real,
+        /// The cycles asked for.
+        cycles: usize,
+        /// The stroke, m.
+        stroke: Real,
+        /// `cycles x stroke`, m.
+        needed: Real,
+        /// The most whole cycles the path holds.
+        most: usize,
+    },
     /// A time outside the planned motion.
     #[error("t = {t} s is outside the motion [0, {end}] s")]
     Time {
@@ -178,7 +241,8 @@ pub struct LegState {
     pub qdd: [Real; 2],
     /// The foot in the world frame, m.
     pub foot_world: Vec3,
-    /// The foot relative to the CG in the body frame (planar), m.
+    /// The foot relative to the CG in the body frame `{B}` (planar, turned
+    /// by the heading), m.
     pub foot_body: Vec2,
 }
 
@@ -199,6 +263,15 @@ pub struct GaitSample {
     pub body_vel: Vec2,
     /// The CG's acceleration, m/s^2.
     pub body_acc: Vec2,
+    /// The trunk's yaw `psi` about the wall normal (counterclockwise seen
+    /// from outside the wall, 0 = body axes along the world's), rad.
+    pub heading: Real,
+    /// `d psi / dt`, rad/s.
+    pub heading_rate: Real,
+    /// `d^2 psi / dt^2`, rad/s^2.
+    pub heading_acc: Real,
+    /// The CG's arc length along the path, m.
+    pub arc_length: Real,
     /// The legs; index 0 is leg 1.
     pub legs: [LegState; 3],
 }
@@ -215,7 +288,6 @@ pub struct Gait {
     cycles: usize,
     branches: [Branch; 3],
     stage_time: Real,
-    speed: Real,
     /// The slot (stage) in which each leg swings.
     slot: [usize; 3],
     /// The swing foot's distance along its path in a stage.
@@ -224,7 +296,27 @@ pub struct Gait {
     joint_paths: [[[Lspb; 2]; 3]; 3],
     /// IK poses at the four stage boundaries of a cycle.
     boundary: [[JointAngles; 3]; 4],
+    /// The CG's path.
+    path: Path,
+    /// The trunk's heading along it.
+    heading: Heading,
+    /// Whether the heading is not identically zero.
+    turning: bool,
+    /// The CG's speed along the path, m/s (0 on the spot).
+    body_speed: Real,
+    /// Footholds of each leg: the start's foot, then one per swing.
+    footholds: [Vec<Vec2>; 3],
+    /// Each swing's unit direction and its distance profile, per leg.
+    swings: [Vec<(Vec2, Lspb)>; 3],
+    /// The smallest workspace margin of each chosen foothold over its
+    /// swing and support period (auto footholds only), m.
+    foothold_margins: [Vec<Real>; 3],
 }
+
+/// How many samples of a support period the foothold search evaluates.
+pub const FOOTHOLD_SUPPORT_SAMPLES: usize = 24;
+/// How many samples of a swing the foothold search evaluates.
+pub const FOOTHOLD_SWING_SAMPLES: usize = 12;
 
 impl Gait {
     /// Plans `cycles` cycles of the gait for `robot` from `start`.
@@ -284,6 +376,48 @@ impl Gait {
         }
         let stage_time = p.cycle_time / 3.0;
         let swing_path = Lspb::new(0.0, p.stroke, stage_time, p.blend_k)?;
+        let (path, heading, footholds_rule) = match &p.path {
+            None => (
+                Path::line(start.body.xy(), p.direction, Real::INFINITY)
+                    .map_err(|e| Error::Path(e.to_string()))?,
+                Heading::Fixed,
+                Footholds::Given,
+            ),
+            Some(plan) => (plan.path.clone(), plan.heading.clone(), plan.footholds),
+        };
+        if (path.start() - start.body.xy()).norm() > 1e-12 {
+            return Err(Error::Path(format!(
+                "the path starts at ({}, {}) m, not at the start's CG ({}, {}) m",
+                path.start().x,
+                path.start().y,
+                start.body.x,
+                start.body.y
+            )));
+        }
+        let spot = path.kind() == tripod_path::Kind::Spot;
+        let needed = p.stroke * cycles as Real;
+        if !spot && needed > path.length() * (1.0 + 1e-9) + 1e-12 {
+            return Err(Error::PathTooShort {
+                length: path.length(),
+                cycles,
+                stroke: p.stroke,
+                needed,
+                most: (path.length() / p.stroke * (1.0 + 1e-9)).floor() as usize,
+            });
+        }
+        let turning = heading != Heading::Fixed;
+        let straight = path.kind() == tripod_path::Kind::Line && !turning;
+        if p.mode == GaitMode::Paper && !straight {
+            return Err(Error::Path(
+                "gait.mode = \"paper\" needs a straight path with a fixed heading (use \"fixed-feet\")".into(),
+            ));
+        }
+        if footholds_rule == Footholds::Given && path.kind() != tripod_path::Kind::Line {
+            return Err(Error::Path(
+                "footholds = \"given\" needs a straight line (use \"auto\")".into(),
+            ));
+        }
+        let line_dir = path.start_direction();
         let rel0 = |i: usize| start.feet[i] - start.body.xy();
         let mut branches = [Branch::Positive; 3];
         for (i, b) in branches.iter_mut().enumerate() {
@@ -300,7 +434,7 @@ impl Gait {
             for (i, q) in row.iter_mut().enumerate() {
                 let stepped = if slot[i] < k { p.stroke } else { 0.0 };
                 let body_shift = p.stroke * k as Real / 3.0;
-                let rel = rel0(i) + p.direction * (stepped - body_shift);
+                let rel = rel0(i) + line_dir * (stepped - body_shift);
                 *q = robot
                     .solve(i, rel, branches[i])
                     .map_err(|cause| Error::Pose {
@@ -323,19 +457,178 @@ impl Gait {
                 }
             }
         }
-        Ok(Self {
+        // Given footholds: the start's feet, a stroke along the line per step.
+        let footholds: [Vec<Vec2>; 3] = std::array::from_fn(|i| {
+            (0..=cycles)
+                .map(|n| start.feet[i] + line_dir * (p.stroke * n as Real))
+                .collect()
+        });
+        let swings: [Vec<(Vec2, Lspb)>; 3] =
+            std::array::from_fn(|_| vec![(line_dir, swing_path); cycles]);
+        let mut gait = Self {
             robot: robot.clone(),
             params: p.clone(),
             start: start.clone(),
             cycles,
             branches,
             stage_time,
-            speed: p.stroke / p.cycle_time,
             slot,
             swing_path,
             joint_paths,
             boundary,
-        })
+            path,
+            heading,
+            turning,
+            body_speed: if spot { 0.0 } else { p.stroke / p.cycle_time },
+            footholds,
+            swings,
+            foothold_margins: std::array::from_fn(|_| Vec::new()),
+        };
+        if let Footholds::Auto { radius } = footholds_rule {
+            if !(radius.is_finite() && radius >= 0.0) {
+                return Err(Error::Parameter {
+                    name: "path.foothold_radius",
+                    value: radius,
+                    allowed: ">= 0 m",
+                });
+            }
+            gait.choose_footholds(radius)?;
+        }
+        Ok(gait)
+    }
+
+    /// The CG, the heading and the rotation at time `t` (within the motion).
+    fn body_at(&self, t: Real) -> (PathPoint, HeadingState) {
+        let arc = self.body_speed * t;
+        let pp = self.path.point(arc);
+        let h = self.heading.at(&self.path, arc, self.body_speed, t);
+        (pp, h)
+    }
+
+    /// `v` in the body frame turned by `psi`.
+    fn to_body(psi: Real, v: Vec2) -> Vec2 {
+        let (sn, cs) = psi.sin_cos();
+        Vec2::new(cs * v.x + sn * v.y, -sn * v.x + cs * v.y)
+    }
+
+    /// The smallest margin of leg `i` with its foot at the world point `f`
+    /// over the support period `[t0, t1]` and the swing from `lift` that
+    /// ends at `t0`, at the search's samples.
+    fn foothold_margin(&self, i: usize, lift: Vec2, f: Vec2, t0: Real, t1: Real) -> Real {
+        let branch = self.branches[i];
+        let mut m = Real::INFINITY;
+        let at = |t: Real, foot: Vec2| {
+            let (pp, h) = self.body_at(t);
+            self.robot
+                .margin(i, Self::to_body(h.psi, foot - pp.p), branch)
+        };
+        for k in 0..=FOOTHOLD_SUPPORT_SAMPLES {
+            let t = t0 + (t1 - t0) * k as Real / FOOTHOLD_SUPPORT_SAMPLES as Real;
+            m = m.min(at(t, f));
+        }
+        let d = f - lift;
+        for k in 1..FOOTHOLD_SWING_SAMPLES {
+            let u = k as Real / FOOTHOLD_SWING_SAMPLES as Real;
+            let tau = self.stage_time * u;
+            let frac = self.swing_path.sample(tau).q / self.params.stroke;
+            m = m.min(at(t0 - self.stage_time + tau, lift + d * frac));
+        }
+        m
+    }
+
+    /// Chooses every foothold after the start's (gait.md "Footholds").
+    fn choose_footholds(&mut self, radius: Real) -> Result<(), Error> {
+        use std::f64::consts::TAU;
+        let end = self.duration();
+        let advance = self.body_speed * self.params.cycle_time;
+        for i in 0..3 {
+            let rel0 = self.start.feet[i] - self.start.body.xy();
+            let mut margins = Vec::with_capacity(self.cycles);
+            for n in 0..self.cycles {
+                let g = 3 * n + self.slot[i];
+                let t_land = (g + 1) as Real * self.stage_time;
+                let t_next = (t_land + 2.0 * self.stage_time).min(end);
+                let t_mid = (t_land + self.stage_time).min(end);
+                let (pp, h) = self.body_at(t_mid);
+                let (sn, cs) = h.psi.sin_cos();
+                let rel = Vec2::new(cs * rel0.x - sn * rel0.y, sn * rel0.x + cs * rel0.y);
+                let ahead = advance * (1.0 - self.slot[i] as Real) / 3.0;
+                let nominal = pp.p + rel + pp.tangent * ahead;
+                let lift = self.footholds[i][n];
+                let score = |f: Vec2| self.foothold_margin(i, lift, f, t_land, t_next);
+                let mut best = (nominal, score(nominal));
+                // A polar grid: rings at radius k/4 with 8k points each.
+                for ring in 1..=4 {
+                    let r = radius * ring as Real / 4.0;
+                    let count = 8 * ring;
+                    for j in 0..count {
+                        let a = TAU * j as Real / count as Real;
+                        let f = nominal + Vec2::new(a.cos(), a.sin()) * r;
+                        let m = score(f);
+                        if m > best.1 {
+                            best = (f, m);
+                        }
+                    }
+                }
+                // Local refinement: a compass search inside the disc.
+                let mut step = radius / 8.0;
+                while step > 1e-6 && radius > 0.0 {
+                    let mut moved = false;
+                    for j in 0..8 {
+                        let a = TAU * j as Real / 8.0;
+                        let f = best.0 + Vec2::new(a.cos(), a.sin()) * step;
+                        if (f - nominal).norm() > radius {
+                            continue;
+                        }
+                        let m = score(f);
+                        if m > best.1 {
+                            best = (f, m);
+                            moved = true;
+                        }
+                    }
+                    if !moved {
+                        step /= 2.0;
+                    }
+                }
+                self.footholds[i][n + 1] = best.0;
+                margins.push(best.1);
+                let d = best.0 - lift;
+                let dist = d.norm();
+                let dir = if dist > 0.0 { d / dist } else { self.path.start_direction() };
+                let profile = Lspb::new(0.0, dist, self.stage_time, self.params.blend_k)?;
+                self.swings[i][n] = (dir, profile);
+            }
+            self.foothold_margins[i] = margins;
+        }
+        Ok(())
+    }
+
+    /// The footholds of leg `i` (index): its start, then one per swing, in
+    /// the world frame, m.
+    pub fn footholds(&self, i: usize) -> &[Vec2] {
+        &self.footholds[i]
+    }
+
+    /// The smallest workspace margin (m, [`Robot::margin`]) each chosen
+    /// foothold of leg `i` keeps at the search's samples of its swing and
+    /// support period; empty for given footholds.
+    pub fn foothold_margins(&self, i: usize) -> &[Real] {
+        &self.foothold_margins[i]
+    }
+
+    /// The CG's path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The trunk's heading rule.
+    pub fn heading(&self) -> &Heading {
+        &self.heading
+    }
+
+    /// The CG's arc length along the path at time `t`, m.
+    pub fn arc_length(&self, t: Real) -> Real {
+        self.body_speed * t
     }
 
     /// The robot.
@@ -408,7 +701,7 @@ impl Gait {
     fn lift_point(&self, i: usize, s: usize) -> Vec2 {
         let (c, k) = (s / 3, s % 3);
         let steps = c + usize::from(self.slot[i] < k);
-        self.start.feet[i] + self.params.direction * (self.params.stroke * steps as Real)
+        self.footholds[i][steps]
     }
 
     /// The whole robot's state at time `t` (s, within `[0, duration]`),
@@ -420,15 +713,24 @@ impl Gait {
     pub fn sample(&self, t: Real, out: &mut GaitSample) -> Result<(), Error> {
         let (s, tau) = self.locate(t)?;
         let (c, k) = (s / 3, s % 3);
-        let dir = self.params.direction;
-        let body_xy = self.start.body.xy() + dir * (self.speed * t);
+        let (pp, h) = self.body_at(t);
+        let body_xy = pp.p;
         out.t = t;
         out.cycle = c;
         out.stage = k;
         out.swing_leg = self.params.swing_order[k];
         out.body = Vec3::new(body_xy.x, body_xy.y, self.start.body.z);
-        out.body_vel = dir * self.speed;
-        out.body_acc = Vec2::zeros();
+        out.body_vel = pp.tangent * self.body_speed;
+        out.body_acc = if pp.curvature == 0.0 || self.body_speed == 0.0 {
+            Vec2::zeros()
+        } else {
+            perp(pp.tangent) * (self.body_speed * self.body_speed * pp.curvature)
+        };
+        out.heading = h.psi;
+        out.heading_rate = h.rate;
+        out.heading_acc = h.acc;
+        out.arc_length = self.body_speed * t;
+        let rotate = self.turning && (h.psi != 0.0 || h.rate != 0.0 || h.acc != 0.0);
         let foot_z = self.start.body.z - self.robot.legs()[0].params().height;
         for i in 0..3 {
             let leg = &self.robot.legs()[i];
@@ -439,14 +741,27 @@ impl Gait {
                 GaitMode::FixedFeet => {
                     let lift = self.lift_point(i, s);
                     let (foot, vel, acc) = if swing {
-                        let p = self.swing_path.sample(tau);
+                        let (dir, profile) = &self.swings[i][c];
+                        let p = profile.sample(tau);
                         (lift + dir * p.q, dir * p.qd, dir * p.qdd)
                     } else {
                         (lift, Vec2::zeros(), Vec2::zeros())
                     };
-                    let rel = foot - body_xy;
-                    let rel_v = vel - out.body_vel;
-                    let rel_a = acc - out.body_acc;
+                    let mut rel = foot - body_xy;
+                    let mut rel_v = vel - out.body_vel;
+                    let mut rel_a = acc - out.body_acc;
+                    if rotate {
+                        // r_B = R^T d: r_B' = R^T d' - w J r_B,
+                        // r_B'' = R^T d'' - 2 w J R^T d' - w' J r_B - w^2 r_B
+                        // (J the quarter turn, gait.md "Feet seen from a turning trunk").
+                        let (w, wd) = (h.rate, h.acc);
+                        let r_b = Self::to_body(h.psi, rel);
+                        let dv_b = Self::to_body(h.psi, rel_v);
+                        let da_b = Self::to_body(h.psi, rel_a);
+                        rel = r_b;
+                        rel_v = dv_b - perp(r_b) * w;
+                        rel_a = da_b - perp(dv_b) * (2.0 * w) - perp(r_b) * wd - r_b * (w * w);
+                    }
                     let pose = leg
                         .ik_pose(rel, self.branches[i])
                         .map_err(|cause| Error::Pose {

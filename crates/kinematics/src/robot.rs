@@ -339,6 +339,41 @@ impl Robot {
             })
     }
 
+    /// The smallest slack of leg `i`'s (index) workspace rule for a foot at
+    /// `body_p_foot` on `branch`, in metres (negative: a rule is broken).
+    ///
+    /// The minimum of: the reach slack (hip-to-foot distance from both
+    /// edges of the reach annulus); each joint's slack from its limits, in
+    /// rad times a lever (the hip: the hip-to-foot distance; the knee:
+    /// `L2`), so that it is roughly how far the foot may move before the
+    /// limit; the knee's slack beyond the singularity margin times `L2`;
+    /// the clearance of knee and foot beyond `clearance`
+    /// ([`Robot::clearance_of`]). A foot whose margin is `>= 0` passes
+    /// [`Robot::check_pose`]; one with a margin `< 0` fails it. Used to
+    /// choose footholds (gait.md "Footholds").
+    pub fn margin(&self, i: usize, body_p_foot: Vec2, branch: Branch) -> Real {
+        use std::f64::consts::PI;
+        let leg = &self.legs[i];
+        let (rmin, rmax) = leg.reach();
+        let dist = (body_p_foot - leg.hip()).norm();
+        if !dist.is_finite() {
+            return Real::NEG_INFINITY;
+        }
+        let reach = (dist - rmin).min(rmax - dist);
+        let Ok(q) = leg.ik_branch(body_p_foot, branch) else {
+            return reach.min(0.0) - Real::EPSILON;
+        };
+        let lever = [dist, leg.params().l2];
+        let mut m = reach;
+        for j in 0..2 {
+            let lim = leg.params().limits[j];
+            m = m.min((q[j] - lim.min).min(lim.max - q[j]) * lever[j]);
+        }
+        let from_singular = q[1].abs().min(PI - q[1].abs());
+        m = m.min((from_singular - self.workspace.singularity_margin) * leg.params().l2);
+        m.min(self.clearance_of(i, q) - self.workspace.clearance)
+    }
+
     /// Whether leg `i` (index) can put its foot at `body_p_foot` on `branch`.
     pub fn is_reachable(&self, i: usize, body_p_foot: Vec2, branch: Branch) -> bool {
         self.solve(i, body_p_foot, branch).is_ok()

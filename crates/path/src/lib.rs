@@ -305,11 +305,19 @@ impl Path {
         }
     }
 
-    /// A straight line from `start` along `direction` (normalised), `length` m.
+    /// A straight line from `start` along `direction` (normalised), `length`
+    /// m (`Real::INFINITY`: unbounded).
     pub fn line(start: Vec2, direction: Vec2, length: Real) -> Result<Self, Error> {
         finite2("path.start", start)?;
         let dir = unit("path.direction", direction)?;
-        let len = positive("path.length", length)?;
+        if !(length > 0.0) {
+            return Err(Error::Parameter {
+                name: "path.length",
+                value: length,
+                allowed: "> 0",
+            });
+        }
+        let len = length;
         let seg = Segment {
             shape: Shape::Line { a: start, dir },
             s0: 0.0,
