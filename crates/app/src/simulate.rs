@@ -48,8 +48,10 @@ pub struct Summary {
     pub csv: Option<PathBuf>,
     /// Statistics of the run (slide: this run's mode).
     pub stats: Stats,
-    /// Per leg, the largest support-foot slide in `paper` mode at the same rate, m.
-    pub slide_paper: [Real; 3],
+    /// Per leg, the largest support-foot slide in `paper` mode at the same
+    /// rate, m; `None` on a `[path]` that the `paper` mode cannot follow
+    /// (anything but a straight line with a fixed heading).
+    pub slide_paper: Option<[Real; 3]>,
     /// Wall time of the run, s.
     pub seconds: Real,
 }
@@ -157,8 +159,9 @@ pub struct SlideJson {
     pub leg: usize,
     /// Largest distance of the support foot from its contact point in this run's mode.
     pub this_mode: Real,
-    /// The same in `paper` mode at the same rate.
-    pub paper_mode: Real,
+    /// The same in `paper` mode at the same rate (`null` on a `[path]` the
+    /// `paper` mode cannot follow).
+    pub paper_mode: Option<Real>,
 }
 
 impl Summary {
@@ -196,7 +199,7 @@ impl Summary {
                 .map(|l| SlideJson {
                     leg: l + 1,
                     this_mode: self.stats.slide[l],
-                    paper_mode: self.slide_paper[l],
+                    paper_mode: self.slide_paper.map(|p| p[l]),
                 })
                 .collect(),
             run_time_s: self.seconds,
@@ -267,14 +270,22 @@ impl Summary {
         for l in 0..3 {
             if self.mode == "paper" {
                 let _ = writeln!(s, "  leg {}: paper: {:.3e}", l + 1, self.stats.slide[l]);
-            } else {
+            } else if let Some(paper) = self.slide_paper {
                 let _ = writeln!(
                     s,
                     "  leg {}: {}: {:.3e}   paper mode would slide: {:.3e}",
                     l + 1,
                     self.mode,
                     self.stats.slide[l],
-                    self.slide_paper[l]
+                    paper[l]
+                );
+            } else {
+                let _ = writeln!(
+                    s,
+                    "  leg {}: {}: {:.3e}   (the paper mode cannot follow this path)",
+                    l + 1,
+                    self.mode,
+                    self.stats.slide[l]
                 );
             }
         }
@@ -446,8 +457,12 @@ pub(crate) fn simulate_recorded(
     .map_err(sim_err(cfg))?;
     let mut paper_params = cfg.gait.clone();
     paper_params.mode = GaitMode::Paper;
-    let paper =
-        Gait::new(&cfg.robot, &paper_params, &cfg.start, opts.cycles).map_err(gait_err(cfg))?;
+    // The paper mode follows only a straight line with a fixed heading.
+    let paper = match Gait::new(&cfg.robot, &paper_params, &cfg.start, opts.cycles) {
+        Ok(g) => Some(g),
+        Err(tripod_gait::Error::Path(_)) if cfg.gait.path.is_some() => None,
+        Err(e) => return Err(gait_err(cfg)(e)),
+    };
     let n = ctrl.tick_count(opts.rate).map_err(sim_err(cfg))?;
     // Every pose of the motion is checked at 1 kHz (or the run's rate if
     // finer), whatever the output rate, before anything is written: a joint
@@ -503,7 +518,7 @@ pub(crate) fn simulate_recorded(
             *sl = slide_of(ctrl.gait(), &tick.gait, i).map_err(gait_err(cfg))?;
             stats.add_slide(i, *sl);
         }
-        if cfg.gait.mode != GaitMode::Paper {
+        if let Some(paper) = paper.as_ref().filter(|_| cfg.gait.mode != GaitMode::Paper) {
             paper.sample(t, &mut sp).map_err(gait_err(cfg))?;
             for (i, sl) in slide_paper.iter_mut().enumerate() {
                 *sl = Real::max(*sl, slide_of(&paper, &sp, i).map_err(gait_err(cfg))?);
@@ -530,6 +545,7 @@ pub(crate) fn simulate_recorded(
     if cfg.gait.mode == GaitMode::Paper {
         slide_paper = stats.slide;
     }
+    let slide_paper = paper.is_some().then_some(slide_paper);
     csv.map(|w| w.finish()).transpose().map_err(csv_err)?;
     if let Some(f) = file.take() {
         f.commit()?;

@@ -38,7 +38,7 @@
 pub use tripod_geometry::{Named, Real, Vec2, Vec3};
 use tripod_geometry::perp;
 use tripod_kinematics::{Branch, BranchChoice, JointAngles, LegPose, Robot};
-pub use tripod_path::{Along, Heading, HeadingState, Path, PathPoint, Side};
+pub use tripod_path::{Along, Heading, HeadingState, Kind as PathKind, Path, PathPoint, Side};
 use tripod_trajectory::Lspb;
 
 /// How joints move between the stage-boundary poses.
@@ -214,6 +214,14 @@ pub enum Error {
         needed: Real,
         /// The most whole cycles the path holds.
         most: usize,
+    },
+    /// A check failed somewhere along a configured path.
+    #[error("at s = {s:.4} m along the path: {cause}")]
+    OnPath {
+        /// The CG's arc length, m.
+        s: Real,
+        /// What failed (names the leg, the time, the rule and its numbers).
+        cause: Box<Error>,
     },
     /// A time outside the planned motion.
     #[error("t = {t} s is outside the motion [0, {end}] s")]
@@ -846,9 +854,46 @@ impl Gait {
         let mut s = GaitSample::default();
         for k in 0..=n {
             let t = (k as Real * dt).min(self.duration());
-            self.sample(t, &mut s)?;
-            self.check_sample(&s)?;
+            self.sample(t, &mut s)
+                .and_then(|()| self.check_sample(&s))
+                .map_err(|cause| self.on_path(t, cause))?;
         }
         Ok(n + 1)
+    }
+
+    /// `cause` with the arc length at `t` when the gait follows a `[path]`.
+    fn on_path(&self, t: Real, cause: Error) -> Error {
+        if self.params.path.is_some() {
+            Error::OnPath {
+                s: self.arc_length(t),
+                cause: Box::new(cause),
+            }
+        } else {
+            cause
+        }
+    }
+
+    /// The number of whole cycles a gait with `params` runs by default: the
+    /// cycles a finite path holds (its length over the stroke, rounded
+    /// down, at least 1); on the spot, the cycles that cover a heading
+    /// schedule in time; 1 otherwise.
+    pub fn planned_cycles(params: &GaitParams) -> usize {
+        let Some(plan) = &params.path else {
+            return 1;
+        };
+        let n = if plan.path.kind() == tripod_path::Kind::Spot {
+            match &plan.heading {
+                Heading::Schedule {
+                    along: Along::Time,
+                    points,
+                } => points.last().map_or(1.0, |p| (p.0 / params.cycle_time).ceil()),
+                _ => 1.0,
+            }
+        } else if plan.path.length().is_finite() {
+            (plan.path.length() / params.stroke * (1.0 + 1e-9)).floor()
+        } else {
+            1.0
+        };
+        if n.is_finite() { (n as usize).clamp(1, 1_000_000) } else { 1 }
     }
 }

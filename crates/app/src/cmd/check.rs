@@ -7,6 +7,7 @@ use crate::output::json;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
+use tripod_config::fmt::number as fmt_number;
 use tripod_gait::Gait;
 
 /// The arguments of `tripod check`.
@@ -46,6 +47,9 @@ pub struct CheckJson<'a> {
     pub workspace: WorkspaceJson,
     /// The feasibility check of the whole gait.
     pub gait_check: GaitCheckJson,
+    /// The path (issue 12), only when the config has `[path]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub path: Option<PathJson>,
     /// The LSPB profiles of one cycle.
     pub profiles: ProfilesJson,
     /// The stability analysis (issue 11), only with contacts configured.
@@ -162,6 +166,34 @@ pub struct ProfilesJson {
     pub joint_peak_speed_rad_s: [[[f64; 2]; 3]; 3],
 }
 
+/// The `[path]` in `tripod.check.v1` (only when the config has one).
+#[derive(Debug, Serialize)]
+pub struct PathJson {
+    /// `line`, `arc`, `polyline`, `spline` or `spot`.
+    pub kind: &'static str,
+    /// The CG's path length, m (`null` for an unbounded line).
+    pub length_m: f64,
+    /// The cycles checked (the whole cycles the path holds).
+    pub cycles: usize,
+    /// `tangent`, `fixed` or `schedule`.
+    pub heading: &'static str,
+    /// `given` or `auto`.
+    pub footholds: &'static str,
+    /// With `auto` footholds: the least workspace margin any chosen foothold
+    /// keeps over its swing and support period (at the search's samples), m.
+    pub least_foothold_margin_m: Option<f64>,
+}
+
+fn path_kind(k: tripod_gait::PathKind) -> &'static str {
+    match k {
+        tripod_gait::PathKind::Line => "line",
+        tripod_gait::PathKind::Arc => "arc",
+        tripod_gait::PathKind::Polyline => "polyline",
+        tripod_gait::PathKind::Spline => "spline",
+        _ => "spot",
+    }
+}
+
 /// The gait check in `tripod.check.v1`.
 #[derive(Debug, Serialize)]
 pub struct GaitCheckJson {
@@ -180,7 +212,9 @@ pub(crate) fn run(args: CheckArgs) -> Result<String, AppError> {
     let r = &cfg.robot;
     let l = r.legs()[0].params();
     let (q, b) = start_pose(cfg)?;
-    let gait = Gait::new(r, &cfg.gait, &cfg.start, 1).map_err(|cause| AppError::Gait {
+    // A [path] is checked over all the cycles it holds (docs/gait.md "Paths").
+    let cycles = Gait::planned_cycles(&cfg.gait);
+    let gait = Gait::new(r, &cfg.gait, &cfg.start, cycles).map_err(|cause| AppError::Gait {
         config: cfg.source.clone(),
         cause,
     })?;
@@ -259,6 +293,20 @@ pub(crate) fn run(args: CheckArgs) -> Result<String, AppError> {
             poses: n,
             feasible: true,
         },
+        path: g.path.as_ref().map(|plan| PathJson {
+            kind: path_kind(plan.path.kind()),
+            length_m: plan.path.length(),
+            cycles,
+            heading: match &plan.heading {
+                tripod_gait::Heading::Tangent => "tangent",
+                tripod_gait::Heading::Fixed => "fixed",
+                _ => "schedule",
+            },
+            footholds: plan.footholds.name(),
+            least_foothold_margin_m: (0..3)
+                .flat_map(|i| gait.foothold_margins(i).iter().copied())
+                .reduce(f64::min),
+        }),
         profiles: {
             let sw = gait.swing_profile();
             ProfilesJson {
@@ -387,7 +435,30 @@ fn render_check(c: &CheckJson<'_>) -> String {
         );
     }
     let k = &c.gait_check;
-    if k.rate_hz == 1000.0 {
+    if let Some(p) = &c.path {
+        let _ = writeln!(
+            out,
+            "  path: {}, {:.4} m, heading {}, footholds {}; checked over its {} cycle(s)",
+            p.kind,
+            p.length_m,
+            p.heading,
+            p.footholds,
+            p.cycles
+        );
+        if let Some(m) = p.least_foothold_margin_m {
+            let _ = writeln!(
+                out,
+                "  footholds: the least workspace margin of a chosen foothold over its swing and support: {:.3} mm",
+                m * 1e3
+            );
+        }
+        let _ = writeln!(
+            out,
+            "  gait check: {} poses over the path at {} Hz, all feasible",
+            k.poses,
+            fmt_number(k.rate_hz)
+        );
+    } else if k.rate_hz == 1000.0 {
         let _ = writeln!(
             out,
             "  gait check: {} poses over one cycle at 1 kHz, all feasible",
