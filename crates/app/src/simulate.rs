@@ -486,6 +486,11 @@ pub(crate) fn simulate_recorded(
         cause,
     };
     let mut csv = match file.as_mut() {
+        // A trunk that turns adds the heading column; a straight climb's
+        // CSV stays as it was (docs/plots.md "simulation.csv").
+        Some(f) if ctrl.gait().turns() => {
+            Some(tripod_record::CsvWriter::with_heading(f.writer()).map_err(csv_err)?)
+        }
         Some(f) => Some(tripod_record::CsvWriter::new(f.writer()).map_err(csv_err)?),
         None => None,
     };

@@ -14,8 +14,8 @@ use crate::raw::{
     Arr, RawBranch, RawConfig, RawDynamics, RawGait, RawLeg, RawLink, RawMode, RawModel, RawMotor,
     RawMotors, RawReactions, RawStart, RawTrunk, RawWorkspace, S,
 };
-use crate::raw::{RawContact, RawContactModel, RawObjective, RawSurface};
 use crate::raw::{RawAlong, RawFootholds, RawHeading, RawPath, RawPathKind, RawTurn};
+use crate::raw::{RawContact, RawContactModel, RawObjective, RawSurface};
 use crate::{Error, MotorSet, NamedMotor, RobotConfig};
 use std::ops::Range;
 use toml::Spanned;
@@ -416,10 +416,26 @@ fn path(
             p.direction.as_ref().map(|v| v.span()),
             &[RawPathKind::Line, RawPathKind::Arc, RawPathKind::Spot],
         ),
-        ("length", p.length.as_ref().map(|v| v.span()), &[RawPathKind::Line]),
-        ("radius", p.radius.as_ref().map(|v| v.span()), &[RawPathKind::Arc]),
-        ("sweep_deg", p.sweep_deg.as_ref().map(|v| v.span()), &[RawPathKind::Arc]),
-        ("turn", p.turn.as_ref().map(|v| v.span()), &[RawPathKind::Arc]),
+        (
+            "length",
+            p.length.as_ref().map(|v| v.span()),
+            &[RawPathKind::Line],
+        ),
+        (
+            "radius",
+            p.radius.as_ref().map(|v| v.span()),
+            &[RawPathKind::Arc],
+        ),
+        (
+            "sweep_deg",
+            p.sweep_deg.as_ref().map(|v| v.span()),
+            &[RawPathKind::Arc],
+        ),
+        (
+            "turn",
+            p.turn.as_ref().map(|v| v.span()),
+            &[RawPathKind::Arc],
+        ),
         (
             "points",
             p.points.as_ref().map(|v| v.span()),
@@ -451,9 +467,8 @@ fn path(
             format!("a value: kind = {} needs path.{key}", quoted(kind_name)),
         )
     };
-    let built = |e: tripod_path::Error| {
-        cx.value_err(raw.span(), "path", kind_name.into(), e.to_string())
-    };
+    let built =
+        |e: tripod_path::Error| cx.value_err(raw.span(), "path", kind_name.into(), e.to_string());
     let origin = start.body.xy();
     let direction = match &p.direction {
         Some(d) => {
@@ -516,7 +531,10 @@ fn path(
         }
         RawPathKind::Polyline => {
             let pts = waypoints(cx)?;
-            let b = p.blend_radius.as_ref().ok_or_else(|| missing("blend_radius"))?;
+            let b = p
+                .blend_radius
+                .as_ref()
+                .ok_or_else(|| missing("blend_radius"))?;
             let b = cx.num(b, "path.blend_radius", &bounds::PATH_RADIUS)?;
             Path::polyline(&pts, b).map_err(built)?
         }
@@ -578,7 +596,10 @@ fn path(
     };
     if heading_kind != Some(RawHeading::Schedule) {
         for (key, span) in [
-            ("heading_points", p.heading_points.as_ref().map(|v| v.span())),
+            (
+                "heading_points",
+                p.heading_points.as_ref().map(|v| v.span()),
+            ),
             ("heading_along", p.heading_along.as_ref().map(|v| v.span())),
         ] {
             if let Some(span) = span {

@@ -35,8 +35,8 @@
 //! (`tripod_config` is a dev-dependency only: the config crate builds on this
 //! one, not the other way round.)
 
-pub use tripod_geometry::{Named, Real, Vec2, Vec3};
 use tripod_geometry::perp;
+pub use tripod_geometry::{Named, Real, Vec2, Vec3};
 use tripod_kinematics::{Branch, BranchChoice, JointAngles, LegPose, Robot};
 pub use tripod_path::{Along, Heading, HeadingState, Kind as PathKind, Path, PathPoint, Side};
 use tripod_trajectory::Lspb;
@@ -413,6 +413,22 @@ impl Gait {
                 most: (path.length() / p.stroke * (1.0 + 1e-9)).floor() as usize,
             });
         }
+        // A heading that is identically zero is the fixed one: a tangent
+        // heading on a line or the spot, a schedule of zeros.
+        let heading = match heading {
+            Heading::Tangent
+                if matches!(
+                    path.kind(),
+                    tripod_path::Kind::Line | tripod_path::Kind::Spot
+                ) =>
+            {
+                Heading::Fixed
+            }
+            Heading::Schedule { ref points, .. } if points.iter().all(|p| p.1 == 0.0) => {
+                Heading::Fixed
+            }
+            h => h,
+        };
         let turning = heading != Heading::Fixed;
         let straight = path.kind() == tripod_path::Kind::Line && !turning;
         if p.mode == GaitMode::Paper && !straight {
@@ -602,7 +618,11 @@ impl Gait {
                 margins.push(best.1);
                 let d = best.0 - lift;
                 let dist = d.norm();
-                let dir = if dist > 0.0 { d / dist } else { self.path.start_direction() };
+                let dir = if dist > 0.0 {
+                    d / dist
+                } else {
+                    self.path.start_direction()
+                };
                 let profile = Lspb::new(0.0, dist, self.stage_time, self.params.blend_k)?;
                 self.swings[i][n] = (dir, profile);
             }
@@ -622,6 +642,11 @@ impl Gait {
     /// support period; empty for given footholds.
     pub fn foothold_margins(&self, i: usize) -> &[Real] {
         &self.foothold_margins[i]
+    }
+
+    /// Whether the trunk may turn (the heading rule is not `fixed`).
+    pub fn turns(&self) -> bool {
+        self.turning
     }
 
     /// The CG's path.
@@ -886,7 +911,9 @@ impl Gait {
                 Heading::Schedule {
                     along: Along::Time,
                     points,
-                } => points.last().map_or(1.0, |p| (p.0 / params.cycle_time).ceil()),
+                } => points
+                    .last()
+                    .map_or(1.0, |p| (p.0 / params.cycle_time).ceil()),
                 _ => 1.0,
             }
         } else if plan.path.length().is_finite() {
@@ -894,6 +921,10 @@ impl Gait {
         } else {
             1.0
         };
-        if n.is_finite() { (n as usize).clamp(1, 1_000_000) } else { 1 }
+        if n.is_finite() {
+            (n as usize).clamp(1, 1_000_000)
+        } else {
+            1
+        }
     }
 }

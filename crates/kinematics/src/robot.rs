@@ -432,6 +432,37 @@ impl Robot {
         }
     }
 
+    /// [`Robot::pose`] for a trunk turned by `heading` (rad, about the wall
+    /// normal, counterclockwise seen from outside the wall): every body-frame
+    /// point is rotated by `heading` before it is placed at `world_p_body`.
+    pub fn pose_turned(
+        &self,
+        world_p_body: Vec3,
+        heading: Real,
+        q: &[JointAngles; 3],
+    ) -> RobotPose {
+        if heading == 0.0 {
+            return self.pose(world_p_body, q);
+        }
+        let (sn, cs) = heading.sin_cos();
+        let lift = |p: Vec2, z: Real| {
+            Vec3::new(
+                world_p_body.x + cs * p.x - sn * p.y,
+                world_p_body.y + sn * p.x + cs * p.y,
+                z,
+            )
+        };
+        let z = world_p_body.z;
+        RobotPose {
+            body: world_p_body,
+            hips: std::array::from_fn(|i| lift(self.legs[i].hip(), z)),
+            knees: std::array::from_fn(|i| lift(self.legs[i].knee(q[i]), z)),
+            feet: std::array::from_fn(|i| {
+                lift(self.legs[i].foot(q[i]), z - self.legs[i].params().height)
+            }),
+        }
+    }
+
     /// Leg `i`'s (index) reachable region on `branch`, sampled on an
     /// `n x n` grid (`n >= 2`) over the square around the hip that holds
     /// the reach annulus.

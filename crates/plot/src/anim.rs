@@ -138,7 +138,8 @@ impl Frames {
             let s = &run.samples[r];
             let qs = [s.legs[0].q, s.legs[1].q, s.legs[2].q];
             (
-                cfg.robot.pose(Vec3::new(s.body.x, s.body.y, s.body.z), &qs),
+                cfg.robot
+                    .pose_turned(Vec3::new(s.body.x, s.body.y, s.body.z), s.heading, &qs),
                 qs,
             )
         };
@@ -155,10 +156,16 @@ impl Frames {
             y0 = y0.min(y);
             y1 = y1.max(y);
         };
+        // The trunk's corners turned by the heading (issue 12), world frame.
+        let corner = |r: usize, c: &tripod_kinematics::Vec2| {
+            let (sn, cs) = run.samples[r].heading.sin_cos();
+            (cs * c.x - sn * c.y, sn * c.x + cs * c.y)
+        };
         for &r in &rows {
             let (p, _) = pose(r);
             for c in &corners {
-                grow(p.body.x + c.x, p.body.y + c.y);
+                let (cx, cy) = corner(r, c);
+                grow(p.body.x + cx, p.body.y + cy);
             }
             for i in 0..3 {
                 for v in [p.hips[i], p.knees[i], p.feet[i]] {
@@ -179,7 +186,10 @@ impl Frames {
                 let sample = &run.samples[r];
                 let trunk: Vec<[f64; 2]> = corners
                     .iter()
-                    .map(|c| view.px(p.body.x + c.x, p.body.y + c.y))
+                    .map(|c| {
+                        let (cx, cy) = corner(r, c);
+                        view.px(p.body.x + cx, p.body.y + cy)
+                    })
                     .collect();
                 let legs = std::array::from_fn(|i| {
                     pts(&[p.hips[i], p.knees[i], p.feet[i]].map(|v| view.px(v.x, v.y)))

@@ -440,15 +440,21 @@ pub(crate) fn outline(run: &Run, cfg: &RobotConfig, row: usize, world: bool) -> 
     } else {
         (0.0, 0.0)
     };
+    // In the world the trunk is turned by its heading (issue 12).
+    let (sn, cs) = if world {
+        sample.heading.sin_cos()
+    } else {
+        (0.0, 1.0)
+    };
+    let p = |v: Vec2| (bx + cs * v.x - sn * v.y, by + sn * v.x + cs * v.y);
     let corners = cfg.robot.trunk_corners();
     let mut legs = [[(0.0, 0.0); 3]; 3];
     for (i, leg) in cfg.robot.legs().iter().enumerate() {
         let q = sample.legs[i].q;
-        let p = |v: Vec2| (bx + v.x, by + v.y);
         legs[i] = [p(leg.hip()), p(leg.knee(q)), p(leg.foot(q))];
     }
     Outline {
-        trunk: corners.map(|c| (bx + c.x, by + c.y)),
+        trunk: corners.map(p),
         legs,
     }
 }

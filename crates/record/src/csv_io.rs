@@ -35,6 +35,10 @@ const HEAD_FIELDS: [&str; 7] = [
 const PER_LEG: usize = LEG_FIELDS.len() + 2 * COMPONENTS.len() + 2;
 /// Fields per row.
 const WIDTH: usize = HEAD_FIELDS.len() + 3 * PER_LEG;
+/// The optional last column: the trunk's heading (issue 12), written only
+/// by [`CsvWriter::with_heading`] (a run whose trunk turns), so that a
+/// straight climb's CSV stays as it was.
+pub const HEADING_COLUMN: &str = "heading_rad";
 
 /// The columns of `simulation.csv`, in order, with units in the names
 /// (docs/plots.md): `t_s, cycle, stage, swing_leg, body_x_m, body_y_m,
@@ -128,6 +132,7 @@ fn leg_from(swing: bool, v: &[Real; PER_LEG - 1]) -> LegSample {
 /// is allocated per row.
 pub struct CsvWriter<W: Write> {
     w: csv::Writer<W>,
+    heading: bool,
 }
 
 impl<W: Write> CsvWriter<W> {
@@ -135,7 +140,18 @@ impl<W: Write> CsvWriter<W> {
     pub fn new(w: W) -> std::io::Result<Self> {
         let mut w = csv::Writer::from_writer(w);
         w.write_record(columns()).map_err(io)?;
-        Ok(Self { w })
+        Ok(Self { w, heading: false })
+    }
+
+    /// Starts the CSV on `w` with the header ([`columns`]) and the last
+    /// column [`HEADING_COLUMN`], the trunk's yaw, rad: for a run whose
+    /// trunk turns (docs/plots.md "simulation.csv").
+    pub fn with_heading(w: W) -> std::io::Result<Self> {
+        let mut w = csv::Writer::from_writer(w);
+        let mut c = columns();
+        c.push(HEADING_COLUMN.to_string());
+        w.write_record(c).map_err(io)?;
+        Ok(Self { w, heading: true })
     }
 
     /// Writes one sample as one row.
@@ -168,6 +184,9 @@ impl<W: Write> CsvWriter<W> {
             for v in leg_numbers(l) {
                 w.write_field(buf.format(v + 0.0)).map_err(io)?;
             }
+        }
+        if self.heading {
+            w.write_field(buf.format(s.heading + 0.0)).map_err(io)?;
         }
         w.write_record(None::<&[u8]>).map_err(io)
     }
@@ -250,7 +269,8 @@ pub fn read_csv<R: Read>(source: &str, reader: R) -> Result<Vec<Sample>, Error> 
             }
         }
     }
-    if header.len() > names.len() {
+    let heading = header.len() == names.len() + 1 && &header[names.len()] == HEADING_COLUMN;
+    if header.len() > names.len() && !heading {
         return Err(header_err(format!(
             "{} columns: {:?} after the last, {:?}, is extra",
             header.len(),
@@ -299,6 +319,9 @@ pub fn read_csv<R: Read>(source: &str, reader: R) -> Result<Vec<Sample>, Error> 
             body: Vec3::new(num(4)?, num(5)?, num(6)?),
             ..Sample::default()
         };
+        if heading {
+            s.heading = num(WIDTH)?;
+        }
         for (i, leg) in s.legs.iter_mut().enumerate() {
             let at = HEAD_FIELDS.len() + i * PER_LEG;
             let swing = match &record[at] {

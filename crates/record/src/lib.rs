@@ -52,7 +52,7 @@
 mod csv_io;
 mod manifest;
 
-pub use csv_io::{CsvWriter, columns, read_csv, read_csv_file};
+pub use csv_io::{CsvWriter, HEADING_COLUMN, columns, read_csv, read_csv_file};
 pub use manifest::Settings;
 /// The enums a [`Settings`] holds, for callers that name them.
 pub use tripod_dynamics::{ReactionRule, TorqueModel};
@@ -165,6 +165,9 @@ pub struct Sample {
     pub swing_leg: usize,
     /// The CG in the world frame, m.
     pub body: Vec3,
+    /// The trunk's yaw about the wall normal (issue 12), rad; 0 for a trunk
+    /// that never turns (the CSV has its column only for a run that turns).
+    pub heading: Real,
     /// Per leg; index 0 is leg 1.
     pub legs: [LegSample; 3],
 }
@@ -180,6 +183,7 @@ impl Sample {
             stage: g.stage,
             swing_leg: g.swing_leg,
             body: g.body,
+            heading: g.heading,
             legs: std::array::from_fn(|i| {
                 let l = &g.legs[i];
                 LegSample {
@@ -211,6 +215,7 @@ impl Sample {
                 stage: self.stage,
                 swing_leg: self.swing_leg,
                 body: self.body,
+                heading: self.heading,
                 legs: std::array::from_fn(|i| {
                     let l = &self.legs[i];
                     LegState {

@@ -439,11 +439,7 @@ fn render_check(c: &CheckJson<'_>) -> String {
         let _ = writeln!(
             out,
             "  path: {}, {:.4} m, heading {}, footholds {}; checked over its {} cycle(s)",
-            p.kind,
-            p.length_m,
-            p.heading,
-            p.footholds,
-            p.cycles
+            p.kind, p.length_m, p.heading, p.footholds, p.cycles
         );
         if let Some(m) = p.least_foothold_margin_m {
             let _ = writeln!(

@@ -56,8 +56,46 @@ impl Picture for Paths<'_> {
             "x on the wall (mm)",
             "y on the wall (mm), up: against gravity",
         )?;
+        // On a [path] (issue 12): the trunk's outline and a heading mark (the
+        // body's +y axis, 15 mm) at every cycle's start, and every foothold.
+        let on_path = self.cfg.gait.path.is_some();
+        let mut footholds = Vec::new();
+        if on_path {
+            let cycle = self.cfg.gait.cycle_time;
+            let t0 = run.t0();
+            let mut next = t0;
+            for (r, s) in run.samples.iter().enumerate() {
+                if s.t + 1e-9 >= next || r == n - 1 {
+                    let o = outline(run, self.cfg, r, true);
+                    let mut ring = o.trunk.to_vec();
+                    ring.push(o.trunk[0]);
+                    e(chart.draw_series(LineSeries::new(ring, GREY.stroke_width(1))))?;
+                    let (sn, cs) = s.heading.sin_cos();
+                    let tip = (s.body.x - 0.015 * sn, s.body.y + 0.015 * cs);
+                    e(chart.draw_series(LineSeries::new(
+                        [(s.body.x, s.body.y), tip],
+                        DARK.stroke_width(2),
+                    )))?;
+                    e(chart.draw_series(std::iter::once(Circle::new(tip, 3, DARK.filled()))))?;
+                    next += cycle;
+                }
+                for l in 0..3 {
+                    let landed = r == 0 || run.samples[r - 1].legs[l].swing;
+                    if !s.legs[l].swing && landed {
+                        footholds.push((l, (s.legs[l].foot_world.x, s.legs[l].foot_world.y)));
+                    }
+                }
+            }
+        }
         draw_outline(&mut chart, &start, RGBColor(170, 170, 170), 1)?;
         draw_outline(&mut chart, &end, DARK, 1)?;
+        for (l, f) in &footholds {
+            e(chart.draw_series(std::iter::once(Circle::new(
+                *f,
+                4,
+                LEG_COLOURS[*l].stroke_width(2),
+            ))))?;
+        }
         for (l, f) in feet.iter().enumerate() {
             e(chart.draw_series(LineSeries::new(
                 f.iter().copied(),
@@ -94,7 +132,15 @@ impl Picture for Paths<'_> {
                     "robot at the start".into(),
                 ),
                 (Key::Line(DARK, 2), "at the end".into()),
-            ],
+            ]
+            .into_iter()
+            .chain(on_path.then(|| {
+                (
+                    Key::Line(GREY, 1),
+                    "trunk, heading per cycle; o foothold".into(),
+                )
+            }))
+            .collect::<Vec<_>>(),
         )?;
         Ok(Vec::new())
     }
