@@ -1,6 +1,8 @@
 //! Integration tests of the gait: Table 2, fixed feet, continuity, slide,
 //! analytic rates against finite differences, and the motion checks.
 
+mod paths;
+
 use proptest::prelude::*;
 use tripod_config::{RobotConfig, paper_robot};
 use tripod_gait::{Error, Gait, GaitMode, GaitSample, Phase};
