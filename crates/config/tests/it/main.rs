@@ -347,5 +347,6 @@ mod edit;
 mod messages;
 mod motors;
 mod names;
+mod paths;
 mod ranges;
 mod shape;
