@@ -22,14 +22,21 @@ fn err(section: &str) -> String {
 #[test]
 fn the_path_examples_are_the_paper_robot_on_a_path() {
     let paper = paper_robot();
-    for (name, text, kind) in [("arc90", ARC90, PathKind::Arc), ("diagonal", DIAGONAL, PathKind::Line)] {
+    for (name, text, kind) in [
+        ("arc90", ARC90, PathKind::Arc),
+        ("diagonal", DIAGONAL, PathKind::Line),
+    ] {
         let c = parse(name, text).unwrap();
         assert_eq!(c.robot, paper.robot, "{name}");
         assert_eq!(c.start, paper.start, "{name}");
         assert_eq!(c.dynamics, paper.dynamics, "{name}");
         let plan = c.gait.path.as_ref().unwrap();
         assert_eq!(plan.path.kind(), kind);
-        assert!((plan.path.length() - 0.3).abs() < 1e-12, "{name}: {}", plan.path.length());
+        assert!(
+            (plan.path.length() - 0.3).abs() < 1e-12,
+            "{name}: {}",
+            plan.path.length()
+        );
         assert_eq!(plan.footholds, Footholds::Auto { radius: 0.015 });
         let mut g = c.gait.clone();
         g.path = None;
@@ -48,9 +55,18 @@ fn the_defaults_of_a_path_section() {
     assert_eq!(plan.footholds, Footholds::Given);
     assert_eq!(plan.heading, Heading::Tangent);
     assert!(plan.path.length().is_infinite());
-    let arc = parse("a", &with_path("kind = \"arc\"\nradius = 0.3\nsweep_deg = 30\nturn = \"right\"")).unwrap();
+    let arc = parse(
+        "a",
+        &with_path("kind = \"arc\"\nradius = 0.3\nsweep_deg = 30\nturn = \"right\""),
+    )
+    .unwrap();
     let plan = arc.gait.path.unwrap();
-    assert_eq!(plan.footholds, Footholds::Auto { radius: bounds::FOOTHOLD_RADIUS_DEFAULT });
+    assert_eq!(
+        plan.footholds,
+        Footholds::Auto {
+            radius: bounds::FOOTHOLD_RADIUS_DEFAULT
+        }
+    );
     assert_eq!(plan.path.start_direction(), paper_robot().gait.direction);
     let spot = parse(
         "s",
@@ -64,9 +80,17 @@ fn the_defaults_of_a_path_section() {
         }
         h => panic!("{h:?}"),
     }
-    let poly = parse("p", &with_path("kind = \"polyline\"\npoints = [[0, 0.1], [0.1, 0.2]]\nblend_radius = 0.05")).unwrap();
+    let poly = parse(
+        "p",
+        &with_path("kind = \"polyline\"\npoints = [[0, 0.1], [0.1, 0.2]]\nblend_radius = 0.05"),
+    )
+    .unwrap();
     assert_eq!(poly.gait.path.unwrap().path.kind(), PathKind::Polyline);
-    let sp = parse("p", &with_path("kind = \"spline\"\npoints = [[0, 0.1], [0.1, 0.2]]")).unwrap();
+    let sp = parse(
+        "p",
+        &with_path("kind = \"spline\"\npoints = [[0, 0.1], [0.1, 0.2]]"),
+    )
+    .unwrap();
     assert_eq!(sp.gait.path.unwrap().path.kind(), PathKind::Spline);
 }
 
@@ -76,38 +100,122 @@ fn every_bad_path_key_is_named_with_its_allowed_range() {
     let m = parse("robot.toml", &text).unwrap_err().to_string();
     let line = text.lines().position(|l| l.starts_with("radius")).unwrap() + 1;
     assert!(m.starts_with(&format!("robot.toml:{line}:")), "{m}");
-    assert!(m.contains("path.radius = 0 is out of range (allowed: 0.001 to 1000 m)"), "{m}");
+    assert!(
+        m.contains("path.radius = 0 is out of range (allowed: 0.001 to 1000 m)"),
+        "{m}"
+    );
     for (section, want) in [
         ("kind = \"circle\"", "unknown variant"),
         ("kind = \"line\"\nbogus = 1", "unknown field `bogus`"),
-        ("kind = \"line\"\nradius = 0.2", "path.radius = (given) is out of range (allowed: no path.radius for kind = \"line\")"),
-        ("kind = \"arc\"\nsweep_deg = 90\nturn = \"left\"", "path.radius = (missing)"),
-        ("kind = \"arc\"\nradius = 0.2\nturn = \"left\"", "path.sweep_deg = (missing)"),
-        ("kind = \"arc\"\nradius = 0.2\nsweep_deg = 90", "path.turn = (missing)"),
-        ("kind = \"arc\"\nradius = 0.2\nsweep_deg = 0\nturn = \"left\"", "path.sweep_deg = 0 is out of range (allowed: more than 0, up to 3600 deg)"),
-        ("kind = \"arc\"\nradius = 0.2\nsweep_deg = nan\nturn = \"left\"", "path.sweep_deg = NaN"),
-        ("kind = \"arc\"\nradius = 0.2\nsweep_deg = 90\nturn = \"up\"", "unknown variant"),
-        ("kind = \"arc\"\nradius = 0.2\nsweep_deg = 90\nturn = \"left\"\nfootholds = \"given\"", "path.footholds = \"given\""),
-        ("kind = \"line\"\nlength = -1", "path.length = -1 is out of range (allowed: 0.0001 to 10000 m)"),
-        ("kind = \"line\"\ndirection = [0, 0]", "path.direction = [0, 0] is out of range"),
+        (
+            "kind = \"line\"\nradius = 0.2",
+            "path.radius = (given) is out of range (allowed: no path.radius for kind = \"line\")",
+        ),
+        (
+            "kind = \"arc\"\nsweep_deg = 90\nturn = \"left\"",
+            "path.radius = (missing)",
+        ),
+        (
+            "kind = \"arc\"\nradius = 0.2\nturn = \"left\"",
+            "path.sweep_deg = (missing)",
+        ),
+        (
+            "kind = \"arc\"\nradius = 0.2\nsweep_deg = 90",
+            "path.turn = (missing)",
+        ),
+        (
+            "kind = \"arc\"\nradius = 0.2\nsweep_deg = 0\nturn = \"left\"",
+            "path.sweep_deg = 0 is out of range (allowed: more than 0, up to 3600 deg)",
+        ),
+        (
+            "kind = \"arc\"\nradius = 0.2\nsweep_deg = nan\nturn = \"left\"",
+            "path.sweep_deg = NaN",
+        ),
+        (
+            "kind = \"arc\"\nradius = 0.2\nsweep_deg = 90\nturn = \"up\"",
+            "unknown variant",
+        ),
+        (
+            "kind = \"arc\"\nradius = 0.2\nsweep_deg = 90\nturn = \"left\"\nfootholds = \"given\"",
+            "path.footholds = \"given\"",
+        ),
+        (
+            "kind = \"line\"\nlength = -1",
+            "path.length = -1 is out of range (allowed: 0.0001 to 10000 m)",
+        ),
+        (
+            "kind = \"line\"\ndirection = [0, 0]",
+            "path.direction = [0, 0] is out of range",
+        ),
         ("kind = \"line\"\ndirection = [0, 1, 2]", "invalid length 3"),
-        ("kind = \"line\"\ndirection = [inf, 1]", "path.direction[1] = inf"),
-        ("kind = \"polyline\"\nblend_radius = 0.05", "path.points = (missing)"),
-        ("kind = \"polyline\"\npoints = [[0, 0.1]]", "path.blend_radius = (missing)"),
-        ("kind = \"polyline\"\npoints = []\nblend_radius = 0.05", "path.points = 0 point(s)"),
-        ("kind = \"polyline\"\npoints = [[0, 0.1], [0, 0.0]]\nblend_radius = 0.01", "turns back on itself"),
-        ("kind = \"polyline\"\npoints = [[0, 0.02], [0.2, 0.02]]\nblend_radius = 0.05", "a blend of radius 0.05 m needs"),
-        ("kind = \"spline\"\npoints = [[0, 0.1], [0, 0.1]]", "coincides with the previous waypoint"),
-        ("kind = \"spline\"\npoints = [[0, 0.1], [1e9, 0]]", "path.points[2][1] = 1e9 is out of range (allowed: -1000 to 1000 m)"),
-        ("kind = \"line\"\nheading = \"schedule\"", "path.heading_points = (missing)"),
-        ("kind = \"line\"\nheading = \"schedule\"\nheading_points = [[0, 0], [0, 10]]", "path.heading_points[2][1] = 0 is out of range (allowed: more than the previous point's 0)"),
-        ("kind = \"line\"\nheading = \"schedule\"\nheading_points = [[0, 1e5]]", "path.heading_points[1][2] = 100000 is out of range (allowed: -3600 to 3600 deg)"),
-        ("kind = \"line\"\nheading = \"schedule\"\nheading_points = [[-1, 0]]", "path.heading_points[1][1] = -1 is out of range (allowed: 0 to 1000000 m or s)"),
-        ("kind = \"line\"\nheading_points = [[0, 0]]", "no path.heading_points unless heading = \"schedule\""),
-        ("kind = \"line\"\nheading_along = \"time\"", "no path.heading_along unless"),
-        ("kind = \"spot\"\nheading = \"schedule\"\nheading_along = \"arc\"\nheading_points = [[0, 0]]", "path.heading_along = \"arc\""),
-        ("kind = \"line\"\nfoothold_radius = 0.01", "no path.foothold_radius with given footholds"),
-        ("kind = \"line\"\nfootholds = \"auto\"\nfoothold_radius = 2", "path.foothold_radius = 2 is out of range (allowed: 0 to 1 m)"),
+        (
+            "kind = \"line\"\ndirection = [inf, 1]",
+            "path.direction[1] = inf",
+        ),
+        (
+            "kind = \"polyline\"\nblend_radius = 0.05",
+            "path.points = (missing)",
+        ),
+        (
+            "kind = \"polyline\"\npoints = [[0, 0.1]]",
+            "path.blend_radius = (missing)",
+        ),
+        (
+            "kind = \"polyline\"\npoints = []\nblend_radius = 0.05",
+            "path.points = 0 point(s)",
+        ),
+        (
+            "kind = \"polyline\"\npoints = [[0, 0.1], [0, 0.0]]\nblend_radius = 0.01",
+            "turns back on itself",
+        ),
+        (
+            "kind = \"polyline\"\npoints = [[0, 0.02], [0.2, 0.02]]\nblend_radius = 0.05",
+            "a blend of radius 0.05 m needs",
+        ),
+        (
+            "kind = \"spline\"\npoints = [[0, 0.1], [0, 0.1]]",
+            "coincides with the previous waypoint",
+        ),
+        (
+            "kind = \"spline\"\npoints = [[0, 0.1], [1e9, 0]]",
+            "path.points[2][1] = 1e9 is out of range (allowed: -1000 to 1000 m)",
+        ),
+        (
+            "kind = \"line\"\nheading = \"schedule\"",
+            "path.heading_points = (missing)",
+        ),
+        (
+            "kind = \"line\"\nheading = \"schedule\"\nheading_points = [[0, 0], [0, 10]]",
+            "path.heading_points[2][1] = 0 is out of range (allowed: more than the previous point's 0)",
+        ),
+        (
+            "kind = \"line\"\nheading = \"schedule\"\nheading_points = [[0, 1e5]]",
+            "path.heading_points[1][2] = 100000 is out of range (allowed: -3600 to 3600 deg)",
+        ),
+        (
+            "kind = \"line\"\nheading = \"schedule\"\nheading_points = [[-1, 0]]",
+            "path.heading_points[1][1] = -1 is out of range (allowed: 0 to 1000000 m or s)",
+        ),
+        (
+            "kind = \"line\"\nheading_points = [[0, 0]]",
+            "no path.heading_points unless heading = \"schedule\"",
+        ),
+        (
+            "kind = \"line\"\nheading_along = \"time\"",
+            "no path.heading_along unless",
+        ),
+        (
+            "kind = \"spot\"\nheading = \"schedule\"\nheading_along = \"arc\"\nheading_points = [[0, 0]]",
+            "path.heading_along = \"arc\"",
+        ),
+        (
+            "kind = \"line\"\nfoothold_radius = 0.01",
+            "no path.foothold_radius with given footholds",
+        ),
+        (
+            "kind = \"line\"\nfootholds = \"auto\"\nfoothold_radius = 2",
+            "path.foothold_radius = 2 is out of range (allowed: 0 to 1 m)",
+        ),
     ] {
         let m = err(section);
         assert!(m.contains(want), "{section:?}: {m}");

@@ -234,3 +234,39 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    /// `Robot::margin` is positive where `Robot::solve` (IK and
+    /// `check_pose`) accepts the foot and negative where it refuses it.
+    #[test]
+    fn margin_sign_is_check_pose(i in 0..3usize, x in -0.2f64..0.2, y in -0.2f64..0.2, positive in any::<bool>()) {
+        let r = paper_robot();
+        let branch = if positive { Branch::Positive } else { Branch::Negative };
+        let p = Vec2::new(x, y);
+        let m = r.margin(i, p, branch);
+        let ok = r.solve(i, p, branch).is_ok();
+        prop_assert!(m.is_finite());
+        if m > 1e-12 {
+            prop_assert!(ok, "margin {m} but the pose fails: {:?}", r.solve(i, p, branch));
+        }
+        if m < -1e-12 {
+            prop_assert!(!ok, "margin {m} but the pose passes");
+        }
+    }
+}
+
+#[test]
+fn margin_of_the_paper_feet_is_positive_and_nan_is_refused() {
+    let r = paper_robot();
+    for (i, f) in crate::common::paper_feet().iter().enumerate() {
+        let b = r.select_branch(i, *f, BranchChoice::Auto).unwrap();
+        assert!(r.margin(i, *f, b) > 0.0, "leg {}", i + 1);
+    }
+    assert_eq!(
+        r.margin(0, Vec2::new(Real::NAN, 0.0), Branch::Positive),
+        Real::NEG_INFINITY
+    );
+    // Far out of reach: negative by about the distance beyond the reach.
+    let far = r.legs()[0].hip() + Vec2::new(0.2, 0.0);
+    assert!((r.margin(0, far, Branch::Positive) + 0.1).abs() < 1e-12);
+}

@@ -134,12 +134,7 @@ impl Picture for Paths<'_> {
                 (Key::Line(DARK, 2), "at the end".into()),
             ]
             .into_iter()
-            .chain(on_path.then(|| {
-                (
-                    Key::Line(GREY, 1),
-                    "trunk, heading per cycle; o foothold".into(),
-                )
-            }))
+            .chain(on_path.then(|| (Key::Line(GREY, 1), "rings: footholds".into())))
             .collect::<Vec<_>>(),
         )?;
         Ok(Vec::new())
