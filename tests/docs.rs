@@ -115,3 +115,70 @@ fn the_figure_3_ranges_in_plots_md_are_what_report_prints() {
         "{peak}"
     );
 }
+
+/// docs/gait.md "How tight a turn the paper's robot can follow": the left
+/// arc's tightest radius and the spot turn's largest angle, each with the
+/// first infeasible value beside it, and the foothold margins `check`
+/// prints for the examples.
+#[test]
+fn the_turning_limits_in_gait_md_are_what_the_sweeps_print() {
+    let dir = std::env::temp_dir().join(format!("tripod-docs-turn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("sweep.csv");
+    let rows = |keys: usize, args: &[&str]| -> Vec<(String, bool)> {
+        let mut a = vec!["sweep"];
+        a.extend_from_slice(args);
+        a.extend_from_slice(&["--rate", "10", "-o", out.to_str().unwrap()]);
+        tripod(&a);
+        std::fs::read_to_string(&out)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (f[keys - 1].to_string(), f[keys] == "true")
+            })
+            .collect()
+    };
+    let arc = rows(
+        2,
+        &[
+            "configs/hazra-hui-arc90.toml",
+            "--set",
+            "path.sweep_deg=720",
+            "--set",
+            "path.radius=0.037,0.038",
+            "--cycles",
+            "8",
+        ],
+    );
+    assert_eq!(arc, vec![("0.037".into(), false), ("0.038".into(), true)]);
+    let spot = rows(
+        1,
+        &[
+            "configs/hazra-hui-spot.toml",
+            "--set",
+            "path.heading_points[2][2]=43,44",
+        ],
+    );
+    assert_eq!(spot, vec![("43".into(), true), ("44".into(), false)]);
+    let _ = std::fs::remove_dir_all(&dir);
+    let gait = doc("docs/gait.md");
+    assert!(gait.contains("| left (counterclockwise) | 0.038 m | 0.132 rad/s (7.54 deg/s) |"));
+    assert!(gait.contains("| counterclockwise | 43 deg | 0.235 rad/s (13.4 deg/s) |"));
+    for (config, margin) in [
+        ("configs/hazra-hui-arc90.toml", "4.040 mm"),
+        ("configs/hazra-hui-diagonal.toml", "10.329 mm"),
+        ("configs/hazra-hui-spot.toml", "13.833 mm"),
+    ] {
+        let printed = tripod(&["check", config]);
+        assert!(
+            printed.contains(&format!("support: {margin}")),
+            "{config}: {printed}"
+        );
+        assert!(
+            gait.contains(margin),
+            "docs/gait.md does not quote {margin}"
+        );
+    }
+}
