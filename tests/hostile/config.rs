@@ -258,3 +258,73 @@ pub(crate) fn an_endless_config_is_refused_with_exit_3() {
         assert!(e.message().contains("larger than 1048576 bytes"), "{e}");
     }
 }
+
+/// The `[path]` keys of `configs/hazra-hui-arc90.toml` (shortened to one
+/// cycle's length) and the other path keys, each given arbitrary TOML
+/// values: the loader never panics, and a config it accepts goes through
+/// `check` and a coarse `simulate` under the error contract.
+pub(crate) fn path_keys() -> Vec<Vec<Seg>> {
+    [
+        "kind",
+        "direction",
+        "length",
+        "radius",
+        "sweep_deg",
+        "turn",
+        "points",
+        "blend_radius",
+        "heading",
+        "heading_along",
+        "heading_points",
+        "footholds",
+        "foothold_radius",
+        "bogus",
+    ]
+    .iter()
+    .map(|k| vec![Seg::Key("path".into()), Seg::Key(k.to_string())])
+    .collect()
+}
+
+fn path_value() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        3 => value(),
+        2 => prop::sample::select(&["line", "arc", "polyline", "spline", "spot", "left", "right", "tangent", "fixed", "schedule", "arc", "time", "given", "auto"][..])
+            .prop_map(|s| Value::String(s.to_string())),
+        2 => prop::collection::vec(
+            prop::collection::vec(float().prop_map(Value::Float), 0..4).prop_map(Value::Array),
+            0..4,
+        )
+        .prop_map(Value::Array),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn arbitrary_path_values_never_panic(
+        edits in prop::collection::vec((prop::sample::select(path_keys()), path_value()), 1..4)
+    ) {
+        scratch();
+        let base = include_str!("../../configs/hazra-hui-arc90.toml").replace("sweep_deg = 90.0", "sweep_deg = 9.0");
+        let mut doc = Value::Table(base.parse().unwrap());
+        for (path, v) in &edits {
+            set(&mut doc, path, v.clone());
+        }
+        let Ok(text) = toml::to_string(&doc) else { return Ok(()) };
+        let Ok(cfg) = tripod_config::parse("fuzz.toml", &text) else { return Ok(()) };
+        // Keep the runs cheap: a path that holds few cycles.
+        if tripod_gait::Gait::planned_cycles(&cfg.gait) > 2 {
+            return Ok(());
+        }
+        let path = scratch().join("fuzz-path.toml");
+        std::fs::write(&path, &text).unwrap();
+        let p = path.display().to_string();
+        for args in [
+            vec!["check", &p, "--format", "json"],
+            vec!["simulate", &p, "--rate", "5", "--out", "fuzz-path-out"],
+        ] {
+            let _ = run(&args.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
+        }
+    }
+}

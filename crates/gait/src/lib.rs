@@ -321,6 +321,10 @@ pub struct Gait {
     foothold_margins: [Vec<Real>; 3],
 }
 
+/// The most cycles [`Gait::planned_cycles`] gives (a longer path is
+/// checked over its first 10000 cycles).
+pub const MAX_PLANNED_CYCLES: usize = 10_000;
+
 /// How many samples of a support period the foothold search evaluates.
 pub const FOOTHOLD_SUPPORT_SAMPLES: usize = 24;
 /// How many samples of a swing the foothold search evaluates.
@@ -911,7 +915,7 @@ impl Gait {
     /// The number of whole cycles a gait with `params` runs by default: the
     /// cycles a finite path holds (its length over the stroke, rounded
     /// down, at least 1); on the spot, the cycles that cover a heading
-    /// schedule in time; 1 otherwise.
+    /// schedule in time; 1 otherwise; at most [`MAX_PLANNED_CYCLES`].
     pub fn planned_cycles(params: &GaitParams) -> usize {
         let Some(plan) = &params.path else {
             return 1;
@@ -932,7 +936,7 @@ impl Gait {
             1.0
         };
         if n.is_finite() {
-            (n as usize).clamp(1, 1_000_000)
+            (n as usize).clamp(1, MAX_PLANNED_CYCLES)
         } else {
             1
         }
