@@ -526,7 +526,7 @@ pub(crate) fn simulate_recorded(
         if let Some(paper) = paper.as_ref().filter(|_| cfg.gait.mode != GaitMode::Paper) {
             paper.sample(t, &mut sp).map_err(gait_err(cfg))?;
             for (i, sl) in slide_paper.iter_mut().enumerate() {
-                *sl = Real::max(*sl, slide_of(&paper, &sp, i).map_err(gait_err(cfg))?);
+                *sl = Real::max(*sl, slide_of(paper, &sp, i).map_err(gait_err(cfg))?);
             }
         }
         if csv.is_some() || keep {

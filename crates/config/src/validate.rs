@@ -410,7 +410,8 @@ fn path(
         RawPathKind::Spot => "spot",
     };
     // Keys that do not belong to this kind of path are errors, not ignored.
-    let spans: [(&str, Option<Range<usize>>, &[RawPathKind]); 7] = [
+    type KeyFor<'a> = (&'a str, Option<Range<usize>>, &'a [RawPathKind]);
+    let spans: [KeyFor<'_>; 7] = [
         (
             "direction",
             p.direction.as_ref().map(|v| v.span()),
@@ -448,15 +449,15 @@ fn path(
         ),
     ];
     for (key, span, kinds) in spans {
-        if let Some(span) = span {
-            if !kinds.contains(&kind) {
-                return Err(cx.value_err(
-                    span,
-                    &format!("path.{key}"),
-                    "(given)".into(),
-                    format!("no path.{key} for kind = {}", quoted(kind_name)),
-                ));
-            }
+        if let Some(span) = span
+            && !kinds.contains(&kind)
+        {
+            return Err(cx.value_err(
+                span,
+                &format!("path.{key}"),
+                "(given)".into(),
+                format!("no path.{key} for kind = {}", quoted(kind_name)),
+            ));
         }
     }
     let missing = |key: &str| {
@@ -566,15 +567,15 @@ fn path(
                 let [x, deg] = &q.get_ref().0;
                 let x = cx.num(x, &format!("{key}[1]"), &bounds::HEADING_AT)?;
                 let deg = cx.num(deg, &format!("{key}[2]"), &bounds::HEADING_DEG)?;
-                if let Some(&(prev, _)) = pts.last() {
-                    if !(x > prev) {
-                        return Err(cx.value_err(
-                            q.span(),
-                            &format!("{key}[1]"),
-                            number(x),
-                            format!("more than the previous point's {}", number(prev)),
-                        ));
-                    }
+                if let Some(&(prev, _)) = pts.last()
+                    && x <= prev
+                {
+                    return Err(cx.value_err(
+                        q.span(),
+                        &format!("{key}[1]"),
+                        number(x),
+                        format!("more than the previous point's {}", number(prev)),
+                    ));
                 }
                 pts.push((x, deg.to_radians()));
             }
@@ -631,15 +632,15 @@ fn path(
             Footholds::Auto { radius }
         }
     };
-    if footholds == Footholds::Given {
-        if let Some(r) = &p.foothold_radius {
-            return Err(cx.value_err(
-                r.span(),
-                "path.foothold_radius",
-                number(*r.get_ref()),
-                "no path.foothold_radius with given footholds".into(),
-            ));
-        }
+    if footholds == Footholds::Given
+        && let Some(r) = &p.foothold_radius
+    {
+        return Err(cx.value_err(
+            r.span(),
+            "path.foothold_radius",
+            number(*r.get_ref()),
+            "no path.foothold_radius with given footholds".into(),
+        ));
     }
     gait.direction = path.start_direction();
     Ok(PathPlan {

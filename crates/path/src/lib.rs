@@ -262,7 +262,7 @@ fn finite2(name: &'static str, v: Vec2) -> Result<(), Error> {
 fn unit(name: &'static str, v: Vec2) -> Result<Vec2, Error> {
     finite2(name, v)?;
     let n = v.norm();
-    if !(n > 1e-12) {
+    if n.is_nan() || n <= 1e-12 {
         return Err(Error::Parameter {
             name,
             value: n,
@@ -310,7 +310,7 @@ impl Path {
     pub fn line(start: Vec2, direction: Vec2, length: Real) -> Result<Self, Error> {
         finite2("path.start", start)?;
         let dir = unit("path.direction", direction)?;
-        if !(length > 0.0) {
+        if length.is_nan() || length <= 0.0 {
             return Err(Error::Parameter {
                 name: "path.length",
                 value: length,
@@ -367,7 +367,7 @@ impl Path {
         for k in 0..n - 1 {
             let d = points[k + 1] - points[k];
             let l = d.norm();
-            if !(l > 1e-9) {
+            if l.is_nan() || l <= 1e-9 {
                 return Err(Error::Waypoint {
                     index: k + 2,
                     what: "coincides with the previous waypoint",
@@ -457,7 +457,7 @@ impl Path {
         let mut h = Vec::with_capacity(n - 1);
         for k in 0..n - 1 {
             let l = (points[k + 1] - points[k]).norm();
-            if !(l > 1e-9) {
+            if l.is_nan() || l <= 1e-9 {
                 return Err(Error::Waypoint {
                     index: k + 2,
                     what: "coincides with the previous waypoint",
@@ -525,7 +525,7 @@ impl Path {
             for j in 1..=64 {
                 let t = hk * j as Real / 64.0;
                 let v = cubic.d1(t);
-                if !(v.norm() > 1e-9 * hk) {
+                if v.norm().is_nan() || v.norm() <= 1e-9 * hk {
                     return Err(Error::Waypoint {
                         index: k + 1,
                         what: "the spline stops between this waypoint and the next",
@@ -745,7 +745,7 @@ impl Heading {
                     allowed: "finite",
                 });
             }
-            if k > 0 && !(x > points[k - 1].0) {
+            if k > 0 && x <= points[k - 1].0 {
                 return Err(Error::Parameter {
                     name: "path.heading.points",
                     value: x,

@@ -246,8 +246,7 @@ proptest! {
             .replace("radius = 0.190985931710274", &format!("radius = {radius:?}"))
             .replace("sweep_deg = 90.0", &format!("sweep_deg = {sweep:?}"))
             .replace("foothold_radius = 0.015", &format!("foothold_radius = {fr:?}"))
-            .replace("NaN", "nan")
-            .replace("inf", "inf");
+            .replace("NaN", "nan");
         if let Ok(c) = parse("fuzz.toml", &text) {
             let l = c.gait.path.unwrap().path.length();
             prop_assert!(l.is_finite() && l > 0.0);
