@@ -161,6 +161,9 @@ pub fn tick(ctrl: &Controller, data: &mut TickData, t: Real, out: &mut Tick) -> 
         st.support[i] = leg.phase == Phase::Support;
     }
     st.body_acceleration = s.body_acc;
+    st.heading = s.heading;
+    st.heading_rate = s.heading_rate;
+    st.heading_acc = s.heading_acc;
     tripod_dynamics::robot_torques(&ctrl.dynamics, &mut data.dynamics, st, &mut out.torques)
         .map_err(|cause| Error::Dynamics { time: t, cause })
 }

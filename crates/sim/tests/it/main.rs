@@ -1,6 +1,8 @@
 //! The control tick: zero allocations, the torque split, the buffer runner,
 //! and the energy balance along a simulated cycle.
 
+mod turning;
+
 use tripod_config::{RobotConfig, paper_robot};
 use tripod_dynamics::{ReactionRule, TorqueModel};
 use tripod_gait::{GaitMode, Phase};
