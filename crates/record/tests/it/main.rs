@@ -393,3 +393,40 @@ fn a_run_in_memory_needs_two_samples_in_time_order() {
     let r = Run::new(settings(601), m.samples.clone(), "mem").unwrap();
     assert_eq!(r.stats, m.stats);
 }
+
+/// A turning run's CSV (issue 12) has the `heading_rad` column last, and it
+/// reads back bit for bit; a straight run's header has no such column.
+#[test]
+fn a_turning_run_writes_and_reads_its_heading_column() {
+    let m = made();
+    assert!(
+        !m.csv
+            .lines()
+            .next()
+            .unwrap()
+            .contains(tripod_record::HEADING_COLUMN)
+    );
+    let mut w = CsvWriter::with_heading(Vec::new()).unwrap();
+    let mut turned = Vec::new();
+    for (k, s) in m.samples.iter().enumerate() {
+        let mut s = *s;
+        s.heading = 0.01 * k as f64 - 1.5;
+        w.write(&s).unwrap();
+        turned.push(s);
+    }
+    let csv = String::from_utf8(w.finish().unwrap()).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.ends_with(",heading_rad"), "{header}");
+    assert_eq!(header.split(',').count(), columns().len() + 1);
+    let back = read_csv("turn.csv", csv.as_bytes()).unwrap();
+    for (a, b) in turned.iter().zip(&back) {
+        assert_eq!(bits(a), bits(b));
+        assert_eq!(a.heading.to_bits(), b.heading.to_bits());
+    }
+    // Another extra column is still refused.
+    let bad = csv.replacen(",heading_rad", ",heading_deg", 1);
+    assert!(matches!(
+        read_csv("bad.csv", bad.as_bytes()),
+        Err(Error::Header { .. })
+    ));
+}
