@@ -159,3 +159,35 @@ fn the_heading_reaches_the_dynamics() {
         (0..3).any(|i| (straight.legs[i].total[0] - out.torques.legs[i].total[0]).abs() > 1e-6);
     assert!(differs, "the torques ignore the heading");
 }
+
+/// On a path the tick still allocates nothing (the path, heading and
+/// footholds are planned once, in `Controller::new`): the arc, the spot turn
+/// and a spline.
+#[test]
+fn a_turning_tick_allocates_nothing() {
+    let spline = ARC90.replace(
+        "kind = \"arc\"\n# Leaves the start's CG along +y (default: gait.direction).\ndirection = [0.0, 1.0]\nradius = 0.190985931710274   # 0.6 / pi: the quarter circle is 0.3 m long\nsweep_deg = 90.0\nturn = \"left\"",
+        "kind = \"spline\"\npoints = [[-0.02, 0.06], [-0.03, 0.12]]",
+    );
+    for (name, text, cycles) in [
+        ("arc90", ARC90.to_string(), 10),
+        ("spot", SPOT.to_string(), 1),
+        ("spline", spline, 3),
+    ] {
+        let cfg = parse(name, &text).unwrap();
+        assert!(cfg.gait.path.is_some());
+        let ctrl =
+            Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, cycles).unwrap();
+        let mut data = TickData::new();
+        let mut out = Tick::default();
+        tick(&ctrl, &mut data, 0.0, &mut out).unwrap();
+        let end = ctrl.gait().duration();
+        let n = allocation_counter::measure(|| {
+            for k in 0..=2000 {
+                tick(&ctrl, &mut data, end * k as Real / 2000.0, &mut out).unwrap();
+            }
+        })
+        .count_total;
+        assert_eq!(n, 0, "{name}: {n} allocations in 2001 ticks");
+    }
+}
