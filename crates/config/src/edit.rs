@@ -149,6 +149,7 @@ pub enum EditError {
 #[derive(Debug, Clone)]
 pub struct Document {
     source: String,
+    text: String,
     table: Table,
     config: RobotConfig,
 }
@@ -182,6 +183,7 @@ impl Document {
         })?;
         Ok(Self {
             source: config.source.clone(),
+            text: text.to_string(),
             table,
             config,
         })
@@ -195,6 +197,94 @@ impl Document {
     /// Where the document came from (a path, or the embedded robot's name).
     pub fn source(&self) -> &str {
         &self.source
+    }
+
+    /// The document's text, as read.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The value at `key` when it is a number (an integer or a float).
+    pub fn number_at(&self, key: &KeyPath) -> Option<Real> {
+        match get(&self.table, &key.path)? {
+            Value::Float(x) => Some(*x),
+            Value::Integer(i) => Some(*i as Real),
+            _ => None,
+        }
+    }
+
+    /// The value at `key` when it is a string.
+    pub fn text_at(&self, key: &KeyPath) -> Option<&str> {
+        match get(&self.table, &key.path)? {
+            Value::String(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// The config with each key set to its value (a number, or a string
+    /// such as `legs[1].branch = "positive"`), validated again as a whole;
+    /// [`Document::with_numbers`] for numbers and strings.
+    pub fn with_values(&self, edits: &[(&KeyPath, EditValue)]) -> Result<RobotConfig, EditError> {
+        let mut table = self.table.clone();
+        for (key, v) in edits {
+            let r = match v {
+                EditValue::Number(x) => set(&mut table, &key.path, *x),
+                EditValue::Text(t) => set_text(&mut table, &key.path, t),
+            };
+            r.map_err(|message| EditError::Key {
+                key: key.text.clone(),
+                message,
+            })?;
+        }
+        let text = toml::to_string(&table).map_err(|e| EditError::Key {
+            key: edits
+                .iter()
+                .map(|(k, _)| k.text.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            message: format!("the edited document cannot be written as TOML: {e}"),
+        })?;
+        Ok(crate::parse_named(
+            &format!("<{}, edited>", self.source),
+            &text,
+        )?)
+    }
+
+    /// The document's own text with each key set to its value, every
+    /// comment and the layout kept (`toml_edit`), and the config it makes:
+    /// the text is parsed and validated again, and must give the same
+    /// config as [`Document::with_values`] (up to the source's name).
+    pub fn edited_text(
+        &self,
+        edits: &[(&KeyPath, EditValue)],
+    ) -> Result<(String, RobotConfig), EditError> {
+        let key_err = |key: &KeyPath, message: String| EditError::Key {
+            key: key.text.clone(),
+            message,
+        };
+        let mut doc: toml_edit::DocumentMut = self.text.parse().map_err(|e| EditError::Key {
+            key: String::new(),
+            message: format!("the config's text does not parse again: {e}"),
+        })?;
+        for (key, v) in edits {
+            set_preserving(doc.as_table_mut(), &key.path, v)
+                .map_err(|m| key_err(key, m))?;
+        }
+        let text = doc.to_string();
+        let cfg = crate::parse_named(&format!("<{}, edited>", self.source), &text)?;
+        let mut want = self.with_values(edits)?;
+        want.source = cfg.source.clone();
+        if want != cfg {
+            return Err(EditError::Key {
+                key: edits
+                    .iter()
+                    .map(|(k, _)| k.text.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                message: "the edited text makes a different config than the edit".into(),
+            });
+        }
+        Ok((text, cfg))
     }
 
     /// The config with each key set to its number, validated again as a
@@ -223,6 +313,185 @@ impl Document {
             &text,
         )?)
     }
+}
+
+/// A value to set at a key path.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EditValue {
+    /// A number (an integer stays an integer when the number is whole).
+    Number(Real),
+    /// A string, e.g. an IK branch.
+    Text(String),
+}
+
+fn get<'a>(doc: &'a Table, path: &[Seg]) -> Option<&'a Value> {
+    let (Seg::Key(first), rest) = path.split_first()? else {
+        return None;
+    };
+    let mut cur = doc.get(first.as_str())?;
+    for seg in rest {
+        cur = match (seg, cur) {
+            (Seg::Key(k), Value::Table(t)) => t.get(k.as_str())?,
+            (Seg::Index(i), Value::Array(a)) => a.get(*i)?,
+            _ => return None,
+        };
+    }
+    Some(cur)
+}
+
+/// Sets the string at `path` (which must hold a string, or be absent from
+/// a table that exists).
+fn set_text(doc: &mut Table, path: &[Seg], x: &str) -> Result<(), String> {
+    match get(doc, path) {
+        Some(Value::String(_)) => {}
+        Some(v) => return Err(format!("`{}` is {}, not a string", show(path), kind(v))),
+        // Absent: `set` inserts it (or says why it cannot), then it
+        // becomes the string.
+        None => set(doc, path, 0.0)?,
+    }
+    if let Some(v) = get_mut(doc, path) {
+        *v = Value::String(x.to_string());
+    }
+    Ok(())
+}
+
+fn get_mut<'a>(doc: &'a mut Table, path: &[Seg]) -> Option<&'a mut Value> {
+    let (Seg::Key(first), rest) = path.split_first()? else {
+        return None;
+    };
+    let mut cur = doc.get_mut(first.as_str())?;
+    for seg in rest {
+        cur = match (seg, cur) {
+            (Seg::Key(k), Value::Table(t)) => t.get_mut(k.as_str())?,
+            (Seg::Index(i), Value::Array(a)) => a.get_mut(*i)?,
+            _ => return None,
+        };
+    }
+    Some(cur)
+}
+
+fn show(path: &[Seg]) -> String {
+    let mut s = String::new();
+    for seg in path {
+        match seg {
+            Seg::Key(k) if s.is_empty() => s.push_str(k),
+            Seg::Key(k) => {
+                s.push('.');
+                s.push_str(k);
+            }
+            Seg::Index(i) => s.push_str(&format!("[{}]", i + 1)),
+        }
+    }
+    s
+}
+
+/// The `toml_edit` value for `v`, an integer where `old` is one and `v` whole.
+fn edit_value(old: Option<&toml_edit::Value>, v: &EditValue) -> toml_edit::Value {
+    match v {
+        EditValue::Number(x)
+            if old.is_some_and(|o| o.is_integer()) && x.fract() == 0.0 && x.abs() < 9.0e15 =>
+        {
+            toml_edit::Value::from(*x as i64)
+        }
+        EditValue::Number(x) => toml_edit::Value::from(*x),
+        EditValue::Text(t) => toml_edit::Value::from(t.as_str()),
+    }
+}
+
+/// Replaces `slot` by `v`, keeping its comments and spacing.
+fn replace_kept(slot: &mut toml_edit::Value, v: &EditValue) {
+    let decor = slot.decor().clone();
+    *slot = edit_value(Some(slot), v);
+    *slot.decor_mut() = decor;
+}
+
+/// Sets `path` in a `toml_edit` document (the walk of [`set`]: tables,
+/// arrays of tables, inline tables and arrays).
+fn set_preserving(
+    doc: &mut toml_edit::Table,
+    path: &[Seg],
+    v: &EditValue,
+) -> Result<(), String> {
+    use toml_edit::Item;
+    let Some((Seg::Key(first), rest)) = path.split_first() else {
+        return Err("the key must start with a name".into());
+    };
+    let missing = || format!("the config has no `{}`", show(path));
+    if rest.is_empty() {
+        match doc.get_mut(first.as_str()) {
+            Some(Item::Value(slot)) => replace_kept(slot, v),
+            Some(_) => return Err(format!("`{first}` is not a value")),
+            None => {
+                doc.insert(first, Item::Value(edit_value(None, v)));
+            }
+        }
+        return Ok(());
+    }
+    let mut item = doc.get_mut(first.as_str()).ok_or_else(missing)?;
+    let mut k = 0;
+    // Walk items (tables, arrays of tables) until a plain value is reached.
+    while k < rest.len() {
+        let last = k + 1 == rest.len();
+        match (&rest[k], item) {
+            (Seg::Key(name), Item::Table(t)) => {
+                if last && !t.contains_key(name) {
+                    t.insert(name, Item::Value(edit_value(None, v)));
+                    return Ok(());
+                }
+                item = t.get_mut(name).ok_or_else(missing)?;
+            }
+            (Seg::Index(i), Item::ArrayOfTables(a)) => {
+                let t = a.get_mut(*i).ok_or_else(missing)?;
+                k += 1;
+                if k == rest.len() {
+                    return Err(format!("`{}` is a table, not a value", show(path)));
+                }
+                let Seg::Key(name) = &rest[k] else {
+                    return Err(format!("`{}` is not an array", show(path)));
+                };
+                if k + 1 == rest.len() && !t.contains_key(name) {
+                    t.insert(name, Item::Value(edit_value(None, v)));
+                    return Ok(());
+                }
+                item = t.get_mut(name).ok_or_else(missing)?;
+            }
+            (_, Item::Value(val)) => return set_value(val, &rest[k..], v, path),
+            _ => return Err(format!("`{}` does not name a value", show(path))),
+        }
+        k += 1;
+    }
+    match item {
+        Item::Value(slot) => {
+            replace_kept(slot, v);
+            Ok(())
+        }
+        _ => Err(format!("`{}` is not a value", show(path))),
+    }
+}
+
+fn set_value(
+    mut cur: &mut toml_edit::Value,
+    rest: &[Seg],
+    v: &EditValue,
+    path: &[Seg],
+) -> Result<(), String> {
+    let missing = || format!("the config has no `{}`", show(path));
+    for (k, seg) in rest.iter().enumerate() {
+        let last = k + 1 == rest.len();
+        cur = match (seg, cur) {
+            (Seg::Index(i), toml_edit::Value::Array(a)) => a.get_mut(*i).ok_or_else(missing)?,
+            (Seg::Key(name), toml_edit::Value::InlineTable(t)) => {
+                if last && !t.contains_key(name) {
+                    t.insert(name, edit_value(None, v));
+                    return Ok(());
+                }
+                t.get_mut(name).ok_or_else(missing)?
+            }
+            _ => return Err(format!("`{}` does not name a value", show(path))),
+        };
+    }
+    replace_kept(cur, v);
+    Ok(())
 }
 
 fn kind(v: &Value) -> &'static str {
@@ -340,5 +609,63 @@ mod tests {
             let e = set(&mut doc, &key(bad).path, 1.0).unwrap_err();
             assert!(e.contains(why), "{bad}: {e}");
         }
+    }
+}
+
+#[cfg(test)]
+mod preserving_tests {
+    use super::*;
+
+    fn key(s: &str) -> KeyPath {
+        KeyPath::parse(s).unwrap()
+    }
+
+    #[test]
+    fn edited_text_keeps_comments_and_matches_the_table_edit() {
+        let doc = Document::parse("robot.toml", crate::PAPER_ROBOT_TOML).unwrap();
+        let (k1, k2, k3, k4) = (
+            key("gait.stroke"),
+            key("legs[2].foot[1]"),
+            key("legs[3].branch"),
+            key("gait.swing_order[1]"),
+        );
+        let edits = [
+            (&k1, EditValue::Number(0.025)),
+            (&k2, EditValue::Number(-0.085)),
+            (&k3, EditValue::Text("positive".into())),
+            (&k4, EditValue::Number(1.0)),
+        ];
+        let (text, cfg) = doc.edited_text(&edits).unwrap();
+        // Every comment line of the original survives.
+        for line in crate::PAPER_ROBOT_TOML.lines().filter(|l| l.trim_start().starts_with('#')) {
+            assert!(text.contains(line), "lost: {line}");
+        }
+        assert!(text.contains("stroke = 0.025\n"), "{text}");
+        assert!(text.contains("foot = [-0.085, 0.05, 0.0]"), "{text}");
+        assert!(text.contains("swing_order = [1, 2, 3]"), "{text}");
+        assert_eq!(cfg.gait.stroke, 0.025);
+        assert_eq!(cfg.start.feet[1].x, -0.085);
+        let mut want = doc.with_values(&edits).unwrap();
+        want.source = cfg.source.clone();
+        assert_eq!(want, cfg);
+        // An unedited document gives its own text back.
+        assert_eq!(doc.edited_text(&[]).unwrap().0, crate::PAPER_ROBOT_TOML);
+    }
+
+    #[test]
+    fn edits_name_bad_keys_and_kinds() {
+        let doc = Document::parse("robot.toml", crate::PAPER_ROBOT_TOML).unwrap();
+        let k = key("legs[4].foot[1]");
+        assert!(doc.edited_text(&[(&k, EditValue::Number(0.1))]).is_err());
+        let k = key("gait.mode");
+        let e = doc.with_values(&[(&k, EditValue::Number(1.0))]).unwrap_err();
+        assert!(e.to_string().contains("is a string"), "{e}");
+        let k = key("gait.stroke");
+        let e = doc
+            .with_values(&[(&k, EditValue::Text("x".into()))])
+            .unwrap_err();
+        assert!(e.to_string().contains("not a string"), "{e}");
+        assert_eq!(doc.number_at(&key("legs[3].foot[2]")), Some(-0.11));
+        assert_eq!(doc.text_at(&key("legs[1].branch")), Some("auto"));
     }
 }

@@ -30,7 +30,9 @@
 //! # Dependencies
 //! `toml` parses the file; its `de::DeTable` keeps the span of every key and
 //! value, which is how an error from `serde` (which knows no keys) is traced
-//! back to the key it concerns. `serde` derives the raw structs.
+//! back to the key it concerns. `serde` derives the raw structs. `toml_edit`
+//! edits a config's text at key paths keeping its comments and layout
+//! ([`edit::Document::edited_text`]: the optimised config of `tripod optimize`).
 //!
 //! # Example
 //! ```
