@@ -10,6 +10,7 @@ pub mod fastest;
 pub mod fk;
 pub mod ik;
 pub mod init;
+pub mod optimize;
 pub mod plot;
 pub mod report;
 pub mod simulate;

@@ -9,6 +9,7 @@
 //! - `serde_json` writes the `--format json` outputs;
 //! - `toml` edits a config's document tree key by key for `tripod sweep`
 //!   (each combination is then validated again by `tripod-config`);
+//! - `tripod-optimize` (CMA-ES) searches `tripod optimize`'s designs;
 //! - `rayon` runs the sweep's combinations in parallel, `indicatif` shows
 //!   its progress;
 //! - `signal-hook` turns SIGINT and SIGTERM into a flag and a cleanup
@@ -45,6 +46,7 @@
 mod cmd;
 mod error;
 mod motors;
+mod optimize;
 pub mod output;
 mod pictures;
 mod report;
@@ -58,6 +60,7 @@ pub use cmd::fastest::{FastestArgs, FastestJson};
 pub use cmd::fk::{FkArgs, FkJson, FkLegJson};
 pub use cmd::ik::IkArgs;
 pub use cmd::init::InitArgs;
+pub use cmd::optimize::{OptimizeArgs, OptimizeJson};
 pub use cmd::plot::PlotArgs;
 pub use cmd::report::ReportArgs;
 pub use cmd::simulate::{SimulateArgs, run_files};
@@ -100,6 +103,11 @@ pub enum Command {
     /// The shortest cycle time every motor of the config's `[motors]` can
     /// follow, the climbing speed, and the joint that limits it.
     Fastest(FastestArgs),
+    /// Minimise an objective (peak torque, RMS torque, energy per metre,
+    /// cycle time, required adhesion, or a weighted sum) over config values
+    /// within bounds, subject to every check; write the optimised config and
+    /// a before/after comparison.
+    Optimize(OptimizeArgs),
     /// Draw the pictures and report.html of an existing run (DIR/run.toml
     /// and DIR/simulation.csv), with the config and flags that made it.
     Plot(PlotArgs),
@@ -155,6 +163,7 @@ fn execute(command: Command, stdout: &mut dyn std::io::Write) -> Result<String, 
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Report(a) => cmd::report::run(a),
         Command::Fastest(a) => cmd::fastest::run(a),
+        Command::Optimize(a) => cmd::optimize::run(a),
         Command::Plot(a) => cmd::plot::run(a),
         Command::Export { what } => cmd::export::run(what),
         Command::Sweep(a) => cmd::sweep::run(a, stdout),

@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use tripod_config::{MotorSet, RobotConfig};
 use tripod_geometry::Real;
 use tripod_motor::{JointReport, MotorCheck, MotorReport, joint_name};
-use tripod_sim::{Controller, Tick, TickData, tick};
+use tripod_sim::{Controller, Stats, Tick, TickData, tick};
 
 /// Simulates one cycle of `cfg` at `rate` Hz and checks every joint against
 /// `motors`. The report holds the margins; `report.verdict()` says whether
@@ -19,25 +19,41 @@ pub(crate) fn check_motors(
     motors: &MotorSet,
     rate: Real,
 ) -> Result<MotorReport, AppError> {
+    let (_, report) = run_cycle(cfg, Some(motors), rate)?;
+    Ok(report.unwrap_or_else(|| MotorCheck::new(motors.motors()).report()))
+}
+
+/// One cycle of `cfg` at `rate` Hz: its statistics and, with `motors`, the
+/// motor check of the same samples (`tripod optimize` scores and checks a
+/// design in one pass).
+pub(crate) fn run_cycle(
+    cfg: &RobotConfig,
+    motors: Option<&MotorSet>,
+    rate: Real,
+) -> Result<(Stats, Option<MotorReport>), AppError> {
     check_size(cfg, rate, 1)?;
     let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1)
         .map_err(sim_err(cfg))?;
     let mut data = TickData::new();
     let mut out = Tick::default();
-    let mut check = MotorCheck::new(motors.motors());
+    let mut stats = Stats::default();
+    let mut check = motors.map(|m| MotorCheck::new(m.motors()));
     for k in 0..ctrl.tick_count(rate).map_err(sim_err(cfg))? {
         let t = ctrl.tick_time(k, rate);
         tick(&ctrl, &mut data, t, &mut out).map_err(sim_err(cfg))?;
-        let speeds = std::array::from_fn(|i| out.gait.legs[i].qd);
-        let torques = std::array::from_fn(|i| out.torques.legs[i].total);
-        check
-            .add(t, &speeds, &torques)
-            .map_err(|cause| AppError::MotorInput {
-                config: cfg.source.clone(),
-                cause,
-            })?;
+        stats.add(&out);
+        if let Some(check) = &mut check {
+            let speeds = std::array::from_fn(|i| out.gait.legs[i].qd);
+            let torques = std::array::from_fn(|i| out.torques.legs[i].total);
+            check
+                .add(t, &speeds, &torques)
+                .map_err(|cause| AppError::MotorInput {
+                    config: cfg.source.clone(),
+                    cause,
+                })?;
+        }
     }
-    Ok(check.report())
+    Ok((stats, check.map(|c| c.report())))
 }
 
 /// `Ok` with the report when every motor follows, else the violation as an

@@ -267,8 +267,7 @@ impl Document {
             message: format!("the config's text does not parse again: {e}"),
         })?;
         for (key, v) in edits {
-            set_preserving(doc.as_table_mut(), &key.path, v)
-                .map_err(|m| key_err(key, m))?;
+            set_preserving(doc.as_table_mut(), &key.path, v).map_err(|m| key_err(key, m))?;
         }
         let text = doc.to_string();
         let cfg = crate::parse_named(&format!("<{}, edited>", self.source), &text)?;
@@ -407,11 +406,7 @@ fn replace_kept(slot: &mut toml_edit::Value, v: &EditValue) {
 
 /// Sets `path` in a `toml_edit` document (the walk of [`set`]: tables,
 /// arrays of tables, inline tables and arrays).
-fn set_preserving(
-    doc: &mut toml_edit::Table,
-    path: &[Seg],
-    v: &EditValue,
-) -> Result<(), String> {
+fn set_preserving(doc: &mut toml_edit::Table, path: &[Seg], v: &EditValue) -> Result<(), String> {
     use toml_edit::Item;
     let Some((Seg::Key(first), rest)) = path.split_first() else {
         return Err("the key must start with a name".into());
@@ -637,7 +632,10 @@ mod preserving_tests {
         ];
         let (text, cfg) = doc.edited_text(&edits).unwrap();
         // Every comment line of the original survives.
-        for line in crate::PAPER_ROBOT_TOML.lines().filter(|l| l.trim_start().starts_with('#')) {
+        for line in crate::PAPER_ROBOT_TOML
+            .lines()
+            .filter(|l| l.trim_start().starts_with('#'))
+        {
             assert!(text.contains(line), "lost: {line}");
         }
         assert!(text.contains("stroke = 0.025\n"), "{text}");
@@ -658,7 +656,9 @@ mod preserving_tests {
         let k = key("legs[4].foot[1]");
         assert!(doc.edited_text(&[(&k, EditValue::Number(0.1))]).is_err());
         let k = key("gait.mode");
-        let e = doc.with_values(&[(&k, EditValue::Number(1.0))]).unwrap_err();
+        let e = doc
+            .with_values(&[(&k, EditValue::Number(1.0))])
+            .unwrap_err();
         assert!(e.to_string().contains("is a string"), "{e}");
         let k = key("gait.stroke");
         let e = doc

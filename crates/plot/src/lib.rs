@@ -81,6 +81,7 @@
 //! ```
 
 mod anim;
+pub mod compare;
 mod draw;
 mod html;
 mod pictures;

@@ -1,0 +1,560 @@
+//! `tripod optimize`: the command line of the design optimisation (the
+//! work is in `crate::optimize`; docs/optimization.md, docs/cli.md).
+
+use super::common::Format;
+use crate::AppError;
+use crate::optimize::{
+    MAX_CHOICE_COMBINATIONS, MAX_EVALUATIONS, Metrics, Objective, Row, Vary, check_keys,
+    edit_reason, edits, evaluate, option_text, render_rows, rows,
+};
+use crate::output::{RunFolder, escape, json, num};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::fmt::Write as _;
+use std::io::IsTerminal as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tripod_config::edit::Document;
+use tripod_geometry::Real;
+use tripod_optimize::{Infeasible, Options, Point, Problem, minimize};
+
+/// The arguments of `tripod optimize`.
+#[derive(Debug, clap::Args)]
+pub struct OptimizeArgs {
+    /// Robot config (TOML) to start from; default: the embedded paper robot.
+    pub config: Option<PathBuf>,
+    /// What to minimise: peak-torque, rms-torque, energy-per-metre,
+    /// cycle-time or required-adhesion (only with contacts configured), or a
+    /// weighted sum such as `peak-torque=1,rms-torque=0.5`.
+    #[arg(long, value_name = "NAME[=WEIGHT],...")]
+    pub objective: String,
+    /// A config key to vary, by the dotted path of `tripod sweep --set`
+    /// (1-based array elements): `KEY=LO..HI` for a number within bounds
+    /// (e.g. `gait.stroke=0.02..0.04`, `legs[1].foot[1]=0.07..0.11`), or
+    /// `KEY=A,B,...` for a choice among values (e.g.
+    /// `legs[1].branch=positive,negative`). Repeat for several keys.
+    #[arg(
+        long = "vary",
+        value_name = "KEY=LO..HI|KEY=A,B",
+        required = true,
+        allow_hyphen_values = true
+    )]
+    pub vary: Vec<String>,
+    /// The seed of the search: the same seed gives the same result.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Objective evaluations (designs simulated) per combination of
+    /// choices, 1 to 100000.
+    #[arg(long, default_value_t = 600, allow_negative_numbers = true)]
+    pub evaluations: i64,
+    /// Output folder: optimized.toml (the optimised config, comments
+    /// kept), optimize.json, Figure 3 before and after, report.html.
+    #[arg(short = 'o', long, default_value = "results/optimize")]
+    pub out: PathBuf,
+    /// No progress bar (it is also off when stderr is not a terminal).
+    #[arg(long)]
+    pub quiet: bool,
+    /// Format of the comparison on stdout.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
+}
+
+/// A varied number in `tripod.optimize.v1`.
+#[derive(Debug, serde::Serialize)]
+pub struct VariableJson {
+    /// The key.
+    pub key: String,
+    /// Lower bound.
+    pub lower: Real,
+    /// Upper bound.
+    pub upper: Real,
+    /// The config's value (`null` when the key is absent).
+    pub before: Option<Real>,
+    /// The search's start.
+    pub start: Real,
+    /// The optimum.
+    pub after: Real,
+}
+
+/// A varied choice in `tripod.optimize.v1`.
+#[derive(Debug, serde::Serialize)]
+pub struct ChoiceJson {
+    /// The key.
+    pub key: String,
+    /// The options.
+    pub options: Vec<String>,
+    /// The config's value (`null` when absent or not text).
+    pub before: Option<String>,
+    /// The optimum's option.
+    pub after: String,
+}
+
+/// `tripod optimize --format json` (schema `tripod.optimize.v1`).
+#[derive(Debug, serde::Serialize)]
+pub struct OptimizeJson {
+    /// `"tripod.optimize.v1"`.
+    pub schema: &'static str,
+    /// The config's source.
+    pub source: String,
+    /// The objective, as given.
+    pub objective: String,
+    /// The seed.
+    pub seed: u64,
+    /// Evaluations per combination of choices.
+    pub budget: usize,
+    /// Evaluations made.
+    pub evaluations: usize,
+    /// How many of them were infeasible.
+    pub infeasible: usize,
+    /// The varied numbers.
+    pub variables: Vec<VariableJson>,
+    /// The varied choices.
+    pub choices: Vec<ChoiceJson>,
+    /// Whether the config as given passes every check.
+    pub before_feasible: bool,
+    /// Why not, when it does not.
+    pub before_reason: Option<String>,
+    /// Whether the config as given scored best (it is then written as it is).
+    pub kept_original: bool,
+    /// The before/after table.
+    pub rows: Vec<Row>,
+    /// The files written, in the output folder.
+    pub files: Vec<String>,
+}
+
+/// The files of an optimisation's output folder.
+pub const FILES: [&str; 7] = [
+    "optimized.toml",
+    "optimize.json",
+    "figure3-before.png",
+    "figure3-before.svg",
+    "figure3-after.png",
+    "figure3-after.svg",
+    "report.html",
+];
+
+fn arg(arg: &'static str, message: String) -> AppError {
+    AppError::Argument { arg, message }
+}
+
+/// Runs `tripod optimize`.
+pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
+    let started = Instant::now();
+    let objective = Objective::parse(&args.objective)?;
+    let budget = usize::try_from(args.evaluations)
+        .ok()
+        .filter(|n| (1..=MAX_EVALUATIONS).contains(n))
+        .ok_or_else(|| {
+            arg(
+                "--evaluations",
+                format!(
+                    "{} is out of range (allowed: 1 to {MAX_EVALUATIONS})",
+                    args.evaluations
+                ),
+            )
+        })?;
+    let vary = args
+        .vary
+        .iter()
+        .map(|s| Vary::parse(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let doc = Document::load_or_default(args.config.as_deref())?;
+    let base = doc.config();
+    if objective.needs_stability() && base.stability.is_none() {
+        return Err(arg(
+            "--objective",
+            format!(
+                "required-adhesion needs contacts, and {} has no [surface] or legs[i].contact (allowed here: peak-torque, rms-torque, energy-per-metre, cycle-time)",
+                escape(&base.source)
+            ),
+        ));
+    }
+    check_keys(&doc, &vary)?;
+
+    // The problem: ranges in order, then choices.
+    let mut problem = Problem::new();
+    let mut starts = Vec::new();
+    for v in &vary {
+        match v {
+            Vary::Range { key, lower, upper } => {
+                let before = doc.number_at(key);
+                let start = before
+                    .unwrap_or(0.5 * (lower + upper))
+                    .clamp(*lower, *upper);
+                starts.push((before, start));
+                problem = problem
+                    .variable_from(key.as_str(), *lower, *upper, start)
+                    .map_err(|e| arg("--vary", e.to_string()))?;
+            }
+            Vary::Choice { key, options } => {
+                let names: Vec<String> = options.iter().map(option_text).collect();
+                let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+                problem = problem
+                    .choice(key.as_str(), &refs)
+                    .map_err(|e| arg("--vary", e.to_string()))?;
+            }
+        }
+    }
+    if problem.combinations() > MAX_CHOICE_COMBINATIONS {
+        return Err(arg(
+            "--vary",
+            format!(
+                "the choices make {} combinations, each searched on its own (allowed: up to {MAX_CHOICE_COMBINATIONS})",
+                problem.combinations()
+            ),
+        ));
+    }
+    // Fail on an unusable output folder before the work.
+    let folder = RunFolder::open(&args.out, &FILES)?;
+
+    let before = evaluate(base);
+    let score = |p: &Point<'_>| -> Result<f64, Infeasible> {
+        if crate::output::signalled().is_some() {
+            return Err(Infeasible::new("interrupted", 100.0));
+        }
+        let cfg = doc
+            .with_values(&edits(&vary, p.x, p.choices))
+            .map_err(|e| Infeasible::new(edit_reason(&e), 30.0))?;
+        evaluate(&cfg).map(|m| objective.value(&m))
+    };
+    let total = budget * problem.combinations();
+    let target = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(total as u64), target);
+    if let Ok(style) =
+        ProgressStyle::with_template("optimize {bar:40} {pos}/{len} evaluations, {msg}, ETA {eta}")
+    {
+        bar.set_style(style);
+    }
+    let options = Options {
+        seed: args.seed,
+        max_evaluations: budget,
+        tolerance: 1e-9,
+        ..Options::default()
+    };
+    let solved = minimize(&problem, score, &options, |p| {
+        bar.set_position(p.evaluations.min(total) as u64);
+        if let Some(b) = p.best {
+            bar.set_message(format!("best {b:.6e}"));
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(signal) = crate::output::signalled() {
+        return Err(AppError::Interrupted { signal });
+    }
+    let solution = solved.map_err(|e| AppError::Argument {
+        arg: "--vary",
+        message: format!("{} within the bounds given: {e}", escape(&base.source)),
+    })?;
+
+    // The optimised config: the original text edited, comments kept, its
+    // numbers rounded to 6 significant digits where that stays feasible
+    // (then 9, 12, exact); it is checked again from that text.
+    let mut found = None;
+    let mut last_reason = String::new();
+    for digits in [6, 9, 12, 17] {
+        let x: Vec<Real> = solution
+            .x
+            .iter()
+            .zip(&problem.variables)
+            .map(|(x, v)| round_sig(*x, digits).clamp(v.lower, v.upper))
+            .collect();
+        let e = edits(&vary, &x, &solution.choices);
+        match doc.edited_text(&e) {
+            Ok((text, cfg)) => match evaluate(&cfg) {
+                Ok(m) => {
+                    found = Some((x, text, cfg, m));
+                    break;
+                }
+                Err(inf) => last_reason = inf.reason,
+            },
+            Err(e) => last_reason = edit_reason(&e),
+        }
+    }
+    let Some((mut x_after, mut text, mut cfg_after, mut after)) = found else {
+        return Err(AppError::Argument {
+            arg: "--vary",
+            message: format!(
+                "the optimum fails a check when read back from its TOML (a bug): {last_reason}"
+            ),
+        });
+    };
+    let mut choices_after = solution.choices.clone();
+    // Never worse than the config as given: if that scores better (a small
+    // budget), it is the answer, unedited.
+    let base_options = base_choices(&doc, &vary);
+    let kept = match (&before, base_options) {
+        (Ok(b), Some(k)) if objective.value(b) <= objective.value(&after) => {
+            x_after = starts.iter().map(|s| s.1).collect();
+            text = doc.text().to_string();
+            cfg_after = base.clone();
+            after = b.clone();
+            choices_after = k;
+            true
+        }
+        _ => false,
+    };
+    let table = rows(&objective, before.as_ref().ok(), &after);
+
+    let mut variables = Vec::new();
+    let mut choices = Vec::new();
+    let (mut i, mut c) = (0, 0);
+    for v in &vary {
+        match v {
+            Vary::Range { key, lower, upper } => {
+                variables.push(VariableJson {
+                    key: key.to_string(),
+                    lower: *lower,
+                    upper: *upper,
+                    before: starts[i].0,
+                    start: starts[i].1,
+                    after: x_after[i],
+                });
+                i += 1;
+            }
+            Vary::Choice { key, options } => {
+                choices.push(ChoiceJson {
+                    key: key.to_string(),
+                    options: options.iter().map(option_text).collect(),
+                    before: doc
+                        .text_at(key)
+                        .map(str::to_string)
+                        .or_else(|| doc.number_at(key).map(num)),
+                    after: option_text(&options[choices_after[c]]),
+                });
+                c += 1;
+            }
+        }
+    }
+    let report = OptimizeJson {
+        schema: "tripod.optimize.v1",
+        source: base.source.clone(),
+        objective: objective.describe(),
+        seed: args.seed,
+        budget,
+        evaluations: solution.evaluations,
+        infeasible: solution.infeasible,
+        variables,
+        choices,
+        before_feasible: before.is_ok(),
+        before_reason: before.as_ref().err().map(|e| e.reason.clone()),
+        kept_original: kept,
+        rows: table,
+        files: FILES.iter().map(|s| s.to_string()).collect(),
+    };
+
+    let written = (|| {
+        let dir = folder.staging();
+        crate::output::write_atomic(&dir.join(FILES[0]), text.as_bytes())?;
+        let body = json(&report)?;
+        crate::output::write_atomic(&dir.join(FILES[1]), body.as_bytes())?;
+        write_pictures(dir, base, before.as_ref().ok(), &cfg_after, &after, &report)
+    })()
+    .map_err(|e| folder.unstage(e))?;
+    let _ = written;
+    folder.commit()?;
+
+    match args.format {
+        Format::Json => json(&report),
+        Format::Text => Ok(render(&report, &args.out, started.elapsed().as_secs_f64())),
+    }
+}
+
+/// `x` rounded to `digits` significant digits (17: unchanged).
+fn round_sig(x: Real, digits: usize) -> Real {
+    if digits >= 17 {
+        return x;
+    }
+    format!("{x:.*e}", digits - 1).parse().unwrap_or(x)
+}
+
+/// The option index of each choice in the config as given, when every
+/// choice's current value is one of its options.
+fn base_choices(doc: &Document, vary: &[Vary]) -> Option<Vec<usize>> {
+    vary.iter()
+        .filter_map(|v| match v {
+            Vary::Choice { key, options } => Some((key, options)),
+            Vary::Range { .. } => None,
+        })
+        .map(|(key, options)| {
+            options.iter().position(|o| match o {
+                tripod_config::edit::EditValue::Number(x) => doc.number_at(key) == Some(*x),
+                tripod_config::edit::EditValue::Text(t) => doc.text_at(key) == Some(t.as_str()),
+            })
+        })
+        .collect()
+}
+
+/// A run of `cfg` for its Figure 3 (one cycle, at most 20000 samples).
+fn run_of(cfg: &tripod_config::RobotConfig) -> Result<Option<tripod_record::Run>, AppError> {
+    let rate = (20_000.0 / cfg.gait.cycle_time).min(1000.0).max(1.0);
+    let opts = crate::SimOptions {
+        out: None,
+        rate,
+        cycles: 1,
+    };
+    Ok(crate::simulate::simulate_recorded(cfg, &opts, true)?.1)
+}
+
+fn write_pictures(
+    dir: &Path,
+    base: &tripod_config::RobotConfig,
+    before: Option<&Metrics>,
+    after_cfg: &tripod_config::RobotConfig,
+    _after: &Metrics,
+    report: &OptimizeJson,
+) -> Result<(), AppError> {
+    let plot = |e| AppError::Plot { cause: e };
+    let mut images: Vec<(String, Vec<u8>, String)> = Vec::new();
+    let runs = [
+        (
+            "figure3-before",
+            "before (the config as given)",
+            before.map(|_| base),
+        ),
+        (
+            "figure3-after",
+            "after (the optimised config)",
+            Some(after_cfg),
+        ),
+    ];
+    for (stem, title, cfg) in runs {
+        let Some(cfg) = cfg else { continue };
+        let Some(run) = run_of(cfg)? else { continue };
+        let files = tripod_plot::compare::figure3_files(&run, stem, title).map_err(plot)?;
+        for f in &files {
+            crate::output::write_atomic(&dir.join(&f.name), &f.bytes)?;
+        }
+        images.push((
+            format!("Figure 3, {title}"),
+            files[0].bytes.clone(),
+            format!("{stem}.png, {stem}.svg"),
+        ));
+    }
+    let mut notes = vec![format!(
+        "{}: minimise {} over {} (seed {}, {} evaluations, {} infeasible).",
+        report.source,
+        report.objective,
+        report
+            .variables
+            .iter()
+            .map(|v| format!("{} in [{}, {}]", v.key, num(v.lower), num(v.upper)))
+            .chain(report.choices.iter().map(|c| format!(
+                "{} in {{{}}}",
+                c.key,
+                c.options.join(", ")
+            )))
+            .collect::<Vec<_>>()
+            .join(", "),
+        report.seed,
+        report.evaluations,
+        report.infeasible
+    )];
+    for v in &report.variables {
+        notes.push(format!(
+            "{}: {} -> {}",
+            v.key,
+            v.before.map_or("(absent)".to_string(), num),
+            num(v.after)
+        ));
+    }
+    for c in &report.choices {
+        notes.push(format!(
+            "{}: {} -> {}",
+            c.key,
+            c.before.clone().unwrap_or_else(|| "(absent)".into()),
+            c.after
+        ));
+    }
+    if let Some(r) = &report.before_reason {
+        notes.push(format!("The config as given fails a check: {r}"));
+    }
+    let cell = |x: Option<Real>| x.map_or("-".to_string(), |v| format!("{v:.6e}"));
+    let page = tripod_plot::compare::Comparison {
+        title: "tripod optimize: before and after".into(),
+        notes,
+        header: vec!["".into(), "before".into(), "after".into(), "change".into()],
+        rows: report
+            .rows
+            .iter()
+            .map(|r| {
+                vec![
+                    r.name.clone(),
+                    cell(r.before),
+                    cell(r.after),
+                    match (r.before, r.after) {
+                        (Some(b), Some(a)) if b != 0.0 => {
+                            format!("{:+.1} %", 100.0 * (a / b - 1.0))
+                        }
+                        _ => String::new(),
+                    },
+                ]
+            })
+            .collect(),
+        images: images
+            .iter()
+            .map(|(c, b, f)| (c.clone(), b.as_slice(), f.clone()))
+            .collect(),
+    };
+    let html = tripod_plot::compare::comparison_html(&page);
+    crate::output::write_atomic(&dir.join("report.html"), html.as_bytes())
+}
+
+fn render(r: &OptimizeJson, out: &Path, seconds: Real) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: minimised {} in {} evaluations ({} infeasible, seed {}) in {seconds:.1} s",
+        escape(&r.source),
+        r.objective,
+        r.evaluations,
+        r.infeasible,
+        r.seed
+    );
+    for v in &r.variables {
+        let _ = writeln!(
+            s,
+            "  {} = {} (was {}, bounds [{}, {}]){}",
+            escape(&v.key),
+            num(v.after),
+            v.before.map_or("absent".to_string(), num),
+            num(v.lower),
+            num(v.upper),
+            if v.after <= v.lower + 1e-6 * (v.upper - v.lower)
+                || v.after >= v.upper - 1e-6 * (v.upper - v.lower)
+            {
+                " on its bound: the optimum may lie beyond"
+            } else {
+                ""
+            }
+        );
+    }
+    for c in &r.choices {
+        let _ = writeln!(
+            s,
+            "  {} = {} (was {}, of {})",
+            escape(&c.key),
+            escape(&c.after),
+            escape(c.before.as_deref().unwrap_or("absent")),
+            escape(&c.options.join(", "))
+        );
+    }
+    if let Some(why) = &r.before_reason {
+        let _ = writeln!(s, "  the config as given fails a check: {}", escape(why));
+    }
+    if r.kept_original {
+        let _ = writeln!(
+            s,
+            "  no design found scores better than the config as given: it is written unchanged"
+        );
+    }
+    s.push_str(&render_rows(&r.rows, "infeasible"));
+    let _ = writeln!(
+        s,
+        "wrote {} (optimized.toml runs with `tripod simulate` as it is; report.html compares)",
+        escape(&out.display().to_string())
+    );
+    s
+}

@@ -1,0 +1,496 @@
+//! `tripod optimize`: minimise an objective over config values with bounds
+//! (and discrete choices), subject to every check tripod has
+//! (docs/optimization.md, "tripod optimize").
+//!
+//! A design is the config with the varied keys set (`tripod_config::edit`,
+//! the key spelling of `tripod sweep`). It is feasible when the config
+//! validates (ranges, reach of the start pose), the whole gait passes
+//! `tripod check`'s gait check (reach, joint limits, clearance, singularity
+//! margin at 1 kHz), every motor of `[motors]` follows the cycle (envelope
+//! and RMS, at the same samples as `tripod check`), and, with contacts
+//! configured, the robot stays on the wall (`tripod check`'s stability
+//! analysis). The objective is scored on the same one-cycle run as the
+//! motor check. The search is `tripod_optimize::minimize` (CMA-ES, seeded;
+//! the population is evaluated in parallel with rayon, and the result does
+//! not depend on the thread count).
+
+use crate::AppError;
+use crate::output::num;
+use std::fmt::Write as _;
+use tripod_config::RobotConfig;
+use tripod_config::edit::{Document, EditError, EditValue, KeyPath};
+use tripod_geometry::Real;
+use tripod_motor::MotorReport;
+use tripod_optimize::Infeasible;
+use tripod_sim::Stats;
+
+/// The most objective evaluations one run takes (per combination of
+/// discrete choices).
+pub const MAX_EVALUATIONS: usize = 100_000;
+
+/// The most combinations of discrete choices.
+pub const MAX_CHOICE_COMBINATIONS: usize = 64;
+
+/// The objectives, by their command-line names.
+pub const OBJECTIVES: [&str; 5] = [
+    "peak-torque",
+    "rms-torque",
+    "energy-per-metre",
+    "cycle-time",
+    "required-adhesion",
+];
+
+const ALLOWED_OBJECTIVES: &str =
+    "peak-torque, rms-torque, energy-per-metre, cycle-time, required-adhesion, or NAME=WEIGHT,...";
+
+/// One term of the objective: a metric and its weight.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Term {
+    /// Index into [`OBJECTIVES`].
+    pub metric: usize,
+    /// Its weight, `> 0`.
+    pub weight: Real,
+}
+
+/// The objective: a weighted sum of metrics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Objective {
+    /// The terms, in the order given.
+    pub terms: Vec<Term>,
+}
+
+fn obj_err(message: String) -> AppError {
+    AppError::Argument {
+        arg: "--objective",
+        message,
+    }
+}
+
+impl Objective {
+    /// Parses `peak-torque` or `peak-torque=1,rms-torque=0.5`.
+    pub fn parse(spec: &str) -> Result<Self, AppError> {
+        let shown = |s: &str| crate::output::escape(s).into_owned();
+        let mut terms: Vec<Term> = Vec::new();
+        if spec.trim().is_empty() {
+            return Err(obj_err(format!(
+                "the objective is empty (allowed: {ALLOWED_OBJECTIVES})"
+            )));
+        }
+        for part in spec.split(',') {
+            let (name, weight) = match part.split_once('=') {
+                Some((n, w)) => (n.trim(), Some(w.trim())),
+                None => (part.trim(), None),
+            };
+            let metric = OBJECTIVES.iter().position(|o| *o == name).ok_or_else(|| {
+                obj_err(format!(
+                    "`{}` is not an objective (allowed: {ALLOWED_OBJECTIVES})",
+                    shown(name)
+                ))
+            })?;
+            let weight = match weight {
+                None => 1.0,
+                Some(w) => match w.parse::<Real>() {
+                    Ok(x) if x.is_finite() && x > 0.0 && x <= 1e12 => x,
+                    _ => {
+                        return Err(obj_err(format!(
+                            "the weight `{}` of {name} is not a number in (0, 1e12] (allowed: NAME=WEIGHT with WEIGHT > 0)",
+                            shown(w)
+                        )));
+                    }
+                },
+            };
+            if terms.iter().any(|t| t.metric == metric) {
+                return Err(obj_err(format!("{name} is given twice")));
+            }
+            terms.push(Term { metric, weight });
+        }
+        Ok(Self { terms })
+    }
+
+    /// Whether a term needs the stability analysis.
+    pub fn needs_stability(&self) -> bool {
+        self.terms.iter().any(|t| t.metric == 4)
+    }
+
+    /// The objective's value for `m`.
+    pub fn value(&self, m: &Metrics) -> Real {
+        self.terms
+            .iter()
+            .map(|t| t.weight * m.metric(t.metric).unwrap_or(Real::INFINITY))
+            .sum()
+    }
+
+    /// `peak-torque=1,rms-torque=0.5`, or `peak-torque` for one term of weight 1.
+    pub fn describe(&self) -> String {
+        if let [t] = self.terms[..]
+            && t.weight == 1.0
+        {
+            return OBJECTIVES[t.metric].to_string();
+        }
+        self.terms
+            .iter()
+            .map(|t| format!("{}={}", OBJECTIVES[t.metric], num(t.weight)))
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+}
+
+/// What a feasible design scores.
+#[derive(Debug, Clone)]
+pub struct Metrics {
+    /// Largest |total torque| of any joint over the cycle, N m.
+    pub peak_torque: Real,
+    /// Largest RMS torque of any joint over the cycle, N m.
+    pub rms_torque: Real,
+    /// `sum over joints of integral |tau q'| dt` over one cycle, divided by
+    /// the stroke, J/m.
+    pub energy_per_metre: Real,
+    /// The cycle time, s.
+    pub cycle_time: Real,
+    /// The largest required holding force of any support foot over the
+    /// cycle, N (with contacts configured).
+    pub required_adhesion: Option<Real>,
+    /// The run's statistics.
+    pub stats: Stats,
+    /// The motor check (with `[motors]`).
+    pub motors: Option<MotorReport>,
+}
+
+impl Metrics {
+    /// Metric `k` of [`OBJECTIVES`].
+    pub fn metric(&self, k: usize) -> Option<Real> {
+        match k {
+            0 => Some(self.peak_torque),
+            1 => Some(self.rms_torque),
+            2 => Some(self.energy_per_metre),
+            3 => Some(self.cycle_time),
+            _ => self.required_adhesion,
+        }
+    }
+}
+
+/// The rate of `tripod check` for `cfg`'s gait: 1 kHz unless that is too
+/// many poses.
+fn check_rate(cfg: &RobotConfig) -> Result<Real, Infeasible> {
+    let gait = tripod_gait::Gait::new(&cfg.robot, &cfg.gait, &cfg.start, 1)
+        .map_err(|e| Infeasible::new(format!("gait: {e}"), 20.0))?;
+    let dt = crate::simulate::check_step(gait.duration(), 1000.0);
+    gait.check(dt)
+        .map_err(|e| Infeasible::new(format!("gait: {e}"), 10.0))?;
+    Ok(1.0 / dt)
+}
+
+/// Checks `cfg` as `tripod check` does and scores it; `Err` names the first
+/// check it fails.
+pub fn evaluate(cfg: &RobotConfig) -> Result<Metrics, Infeasible> {
+    let rate = check_rate(cfg)?;
+    let (stats, motors) = crate::motors::run_cycle(cfg, cfg.motors.as_ref(), rate)
+        .map_err(|e| Infeasible::new(e.message(), 10.0))?;
+    if let Some(report) = &motors
+        && let Err(v) = report.verdict()
+    {
+        let margin = report.limiting_report().margin().0;
+        return Err(Infeasible::new(
+            format!("motor: {v}"),
+            1.0 + (-margin).clamp(0.0, 4.0),
+        ));
+    }
+    let required_adhesion = match crate::cmd::stability::analyse(cfg, false) {
+        Ok(Some(s)) => Some(
+            s.stages
+                .iter()
+                .flat_map(|st| st.required_holding_n.iter().flatten().copied())
+                .fold(0.0, Real::max),
+        ),
+        Ok(None) => None,
+        Err(AppError::Stability { line, .. }) => {
+            return Err(Infeasible::new(format!("stability: {line}"), 6.0));
+        }
+        Err(e) => return Err(Infeasible::new(e.message(), 8.0)),
+    };
+    let j = stats.joints.iter().flatten();
+    let peak_torque = j.clone().map(|s| s.total.peak()).fold(0.0, Real::max);
+    let rms_torque = j.clone().map(|s| s.total.rms()).fold(0.0, Real::max);
+    let energy: Real = j.map(|s| s.energy_abs).sum();
+    Ok(Metrics {
+        peak_torque,
+        rms_torque,
+        energy_per_metre: energy / cfg.gait.stroke,
+        cycle_time: cfg.gait.cycle_time,
+        required_adhesion,
+        stats,
+        motors,
+    })
+}
+
+/// A varied key: a continuous range or a list of choices.
+#[derive(Debug, Clone)]
+pub enum Vary {
+    /// `KEY=LO..HI`.
+    Range {
+        /// The key.
+        key: KeyPath,
+        /// Lower bound.
+        lower: Real,
+        /// Upper bound.
+        upper: Real,
+    },
+    /// `KEY=A,B,...`.
+    Choice {
+        /// The key.
+        key: KeyPath,
+        /// The options (numbers or words).
+        options: Vec<EditValue>,
+    },
+}
+
+fn vary_err(message: String) -> AppError {
+    AppError::Argument {
+        arg: "--vary",
+        message,
+    }
+}
+
+const VARY_FORMS: &str = "KEY=LO..HI (a range) or KEY=A,B,... (choices)";
+
+fn bound(text: &str, what: &str, spec: &str) -> Result<Real, AppError> {
+    let t = text.trim();
+    match t.parse::<Real>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(vary_err(format!(
+            "`{spec}`: {what} `{t}` is not finite (allowed: finite numbers, LO < HI)"
+        ))),
+        Err(_) => Err(vary_err(format!(
+            "`{spec}`: {what} `{t}` is not a number (allowed: {VARY_FORMS})"
+        ))),
+    }
+}
+
+impl Vary {
+    /// Parses one `--vary`.
+    pub fn parse(spec: &str) -> Result<Self, AppError> {
+        let shown = crate::output::escape(spec).into_owned();
+        let (key, values) = spec
+            .split_once('=')
+            .ok_or_else(|| vary_err(format!("`{shown}` is not {VARY_FORMS}")))?;
+        let key = KeyPath::parse(key).map_err(|m| vary_err(format!("`{shown}`: {m}")))?;
+        if let Some((lo, hi)) = values.split_once("..") {
+            let lower = bound(lo, "LO", &shown)?;
+            let upper = bound(hi, "HI", &shown)?;
+            if lower >= upper {
+                return Err(vary_err(format!(
+                    "`{shown}`: the range {} .. {} is empty (allowed: LO < HI)",
+                    num(lower),
+                    num(upper)
+                )));
+            }
+            return Ok(Vary::Range { key, lower, upper });
+        }
+        let options: Vec<EditValue> = values
+            .split(',')
+            .map(|o| {
+                let o = o.trim();
+                if o.is_empty() {
+                    return Err(vary_err(format!(
+                        "`{shown}`: an empty choice (allowed: {VARY_FORMS})"
+                    )));
+                }
+                Ok(match o.parse::<Real>() {
+                    Ok(x) if x.is_finite() => EditValue::Number(x),
+                    Ok(_) => {
+                        return Err(vary_err(format!(
+                            "`{shown}`: the choice `{o}` is not finite"
+                        )));
+                    }
+                    Err(_) => EditValue::Text(o.to_string()),
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        if options.len() < 2 {
+            return Err(vary_err(format!(
+                "`{shown}`: one value is nothing to choose from (allowed: {VARY_FORMS}, at least two choices)"
+            )));
+        }
+        for (k, o) in options.iter().enumerate() {
+            if options[..k].contains(o) {
+                return Err(vary_err(format!("`{shown}`: a choice is given twice")));
+            }
+        }
+        Ok(Vary::Choice { key, options })
+    }
+
+    /// The key.
+    pub fn key(&self) -> &KeyPath {
+        match self {
+            Vary::Range { key, .. } | Vary::Choice { key, .. } => key,
+        }
+    }
+}
+
+/// The text of an option, as the config takes it.
+pub fn option_text(v: &EditValue) -> String {
+    match v {
+        EditValue::Number(x) => num(*x),
+        EditValue::Text(t) => t.clone(),
+    }
+}
+
+/// Checks every varied key against the document: it must exist (or be an
+/// optional key of a table that does) and take the values given.
+pub fn check_keys(doc: &Document, vary: &[Vary]) -> Result<(), AppError> {
+    for (k, v) in vary.iter().enumerate() {
+        if vary[..k].iter().any(|w| w.key() == v.key()) {
+            return Err(vary_err(format!("`{}` is varied twice", v.key())));
+        }
+    }
+    for v in vary {
+        let probes: Vec<EditValue> = match v {
+            Vary::Range { lower, .. } => vec![EditValue::Number(*lower)],
+            Vary::Choice { options, .. } => options.clone(),
+        };
+        for p in probes {
+            match doc.with_values(&[(v.key(), p.clone())]) {
+                Err(EditError::Key { message, .. }) => {
+                    return Err(vary_err(format!("`{}`: {message}", v.key())));
+                }
+                Err(EditError::Config(e @ tripod_config::Error::Parse { .. })) => {
+                    return Err(vary_err(format!(
+                        "`{}` = {}: the config does not take it: {}",
+                        v.key(),
+                        option_text(&p),
+                        e.reason()
+                    )));
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The edits of a point: the ranges' values in order, then each choice's
+/// option.
+pub fn edits<'a>(vary: &'a [Vary], x: &[Real], choices: &[usize]) -> Vec<(&'a KeyPath, EditValue)> {
+    let (mut i, mut c) = (0, 0);
+    vary.iter()
+        .map(|v| match v {
+            Vary::Range { key, .. } => {
+                i += 1;
+                (key, EditValue::Number(x[i - 1]))
+            }
+            Vary::Choice { key, options } => {
+                c += 1;
+                (key, options[choices[c - 1]].clone())
+            }
+        })
+        .collect()
+}
+
+/// Why an edited design is not a config, without the edited document's
+/// file and line.
+pub fn edit_reason(e: &EditError) -> String {
+    match e {
+        EditError::Config(e) => format!("config: {}", e.reason()),
+        e => e.to_string(),
+    }
+}
+
+/// One row of the before/after table.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Row {
+    /// What the row shows, with its unit.
+    pub name: String,
+    /// Before (the config as given); `null` when infeasible or absent.
+    pub before: Option<Real>,
+    /// After (the optimised config).
+    pub after: Option<Real>,
+}
+
+/// The rows: the objective, its metrics, then every peak per joint.
+pub fn rows(obj: &Objective, before: Option<&Metrics>, after: &Metrics) -> Vec<Row> {
+    let mut rows = vec![Row {
+        name: format!("objective {}", obj.describe()),
+        before: before.map(|m| obj.value(m)),
+        after: Some(obj.value(after)),
+    }];
+    let units = ["N m", "N m", "J/m", "s", "N"];
+    for (k, name) in OBJECTIVES.iter().enumerate() {
+        if k == 4 && after.required_adhesion.is_none() {
+            continue;
+        }
+        rows.push(Row {
+            name: format!("{name} ({})", units[k]),
+            before: before.and_then(|m| m.metric(k)),
+            after: after.metric(k),
+        });
+    }
+    for l in 0..3 {
+        for j in 0..2 {
+            let of = |m: &Metrics| {
+                let s = &m.stats.joints[l][j];
+                [s.total.peak(), s.total.rms(), s.peak_speed, s.peak_power]
+            };
+            let b = before.map(of);
+            let a = of(after);
+            for (k, what) in [
+                "peak |torque| (N m)",
+                "RMS torque (N m)",
+                "peak |speed| (rad/s)",
+                "peak |power| (W)",
+            ]
+            .iter()
+            .enumerate()
+            {
+                rows.push(Row {
+                    name: format!("leg {} joint {}: {what}", l + 1, j + 1),
+                    before: b.map(|b| b[k]),
+                    after: Some(a[k]),
+                });
+            }
+        }
+    }
+    if after.motors.is_some() {
+        let m = |m: &Metrics| m.motors.as_ref().map(|r| r.limiting_report().margin().0);
+        rows.push(Row {
+            name: "smallest motor margin (1 at rest, 0 on the limit)".into(),
+            before: before.and_then(m),
+            after: m(after),
+        });
+    }
+    rows
+}
+
+/// The table as text.
+pub fn render_rows(rows: &[Row], before_note: &str) -> String {
+    let mut s = String::new();
+    let w = rows
+        .iter()
+        .map(|r| r.name.len())
+        .max()
+        .unwrap_or(10)
+        .max(10);
+    let _ = writeln!(
+        s,
+        "  {:<w$}  {:>13}  {:>13}  {:>8}",
+        "", "before", "after", "change"
+    );
+    let cell = |x: Option<Real>| match x {
+        Some(v) => format!("{v:.6e}"),
+        None => before_note.to_string(),
+    };
+    for r in rows {
+        let change = match (r.before, r.after) {
+            (Some(b), Some(a)) if b != 0.0 => format!("{:+.1} %", 100.0 * (a / b - 1.0)),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            s,
+            "  {:<w$}  {:>13}  {:>13}  {:>8}",
+            r.name,
+            cell(r.before),
+            cell(r.after),
+            change
+        );
+    }
+    s
+}
