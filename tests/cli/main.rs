@@ -9,6 +9,7 @@ mod export;
 mod fk;
 mod init;
 mod motors;
+mod optimize;
 mod output;
 mod plot;
 mod simulate;

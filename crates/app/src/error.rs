@@ -82,6 +82,14 @@ pub enum AppError {
         /// What was wrong.
         cause: tripod_motor::Error,
     },
+    /// `tripod optimize` found no design that passes every check (exit 4).
+    #[error("{config}: optimize: {message}")]
+    NoFeasibleDesign {
+        /// The config's source.
+        config: String,
+        /// How many designs were tried, and why the least infeasible failed.
+        message: String,
+    },
     /// A kinematic query failed.
     #[error("{config}: {cause}")]
     Kinematics {
@@ -131,6 +139,7 @@ impl AppError {
             | AppError::Stability { .. }
             | AppError::Kinematics { .. }
             | AppError::Motor { .. }
+            | AppError::NoFeasibleDesign { .. }
             | AppError::MotorInput { .. } => exit::INFEASIBLE,
             AppError::Output { .. } | AppError::Plot { .. } | AppError::Busy { .. } => exit::OUTPUT,
             AppError::Interrupted { signal } => crate::output::signal_exit_code(*signal),

@@ -244,9 +244,9 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
     if let Some(signal) = crate::output::signalled() {
         return Err(AppError::Interrupted { signal });
     }
-    let solution = solved.map_err(|e| AppError::Argument {
-        arg: "--vary",
-        message: format!("{} within the bounds given: {e}", escape(&base.source)),
+    let solution = solved.map_err(|e| AppError::NoFeasibleDesign {
+        config: base.source.clone(),
+        message: format!("within the bounds of --vary: {e}"),
     })?;
 
     // The optimised config: the original text edited, comments kept, its
