@@ -5,7 +5,7 @@ use crate::*;
 
 pub(crate) const COMMANDS: &[&str] = &[
     "fk", "ik", "check", "simulate", "report", "export", "sweep", "fk", "ik", "simulate", "report",
-    "export", "sweep", "sweep", "help",
+    "export", "sweep", "sweep", "optimize", "optimize", "help",
 ];
 
 pub(crate) const CONFIGS: &[&str] = &[
@@ -83,6 +83,38 @@ pub(crate) const SET: &[&str] = &[
     "trunk",
 ];
 
+pub(crate) const OBJECTIVE: &[&str] = &[
+    "peak-torque",
+    "rms-torque=1,energy-per-metre=0.5",
+    "cycle-time",
+    "required-adhesion",
+    "peak",
+    "peak-torque=-1",
+    "peak-torque=nan",
+    "peak-torque,peak-torque",
+    "",
+    "=",
+];
+pub(crate) const VARY: &[&str] = &[
+    "gait.stroke=0.02..0.04",
+    "legs[1].branch=positive,negative",
+    "legs[3].foot[1]=-0.01..0.03",
+    "gait.stroke=0.04..0.02",
+    "gait.stroke=0.02..0.02",
+    "gait.stroke=nan..1",
+    "gait.stroke=1..inf",
+    "gait.stroke",
+    "gait.mode=1..2",
+    "legs[0].foot[1]=0..1",
+    "legs[1].branch=up,down",
+    "legs[1].branch=positive",
+    "trunk.mass=1e300..1e301",
+    "..",
+    "=",
+];
+pub(crate) const EVALUATIONS: &[&str] = &["2", "3", "0", "-1", "1e9", "100001", "x"];
+pub(crate) const SEED: &[&str] = &["1", "7", "-1", "x", "18446744073709551616"];
+
 /// The flags each command takes, with values worth trying.
 pub(crate) fn flags(cmd: &str) -> &'static [(&'static str, &'static [&'static str])] {
     match cmd {
@@ -120,6 +152,16 @@ pub(crate) fn flags(cmd: &str) -> &'static [(&'static str, &'static [&'static st
             ("--cycles", CYCLES),
             ("--mode", MODE),
             ("--reactions", REACTIONS),
+        ],
+        "optimize" => &[
+            ("--objective", OBJECTIVE),
+            ("--vary", VARY),
+            ("--vary", VARY),
+            ("--evaluations", EVALUATIONS),
+            ("--seed", SEED),
+            ("--format", FORMAT),
+            ("-o", OUT_DIR),
+            ("--quiet", &[""]),
         ],
         _ => &[("--help", &[""])],
     }
@@ -173,7 +215,7 @@ pub(crate) fn argv() -> impl Strategy<Value = Vec<String>> {
                     } else {
                         pool[pick.index(pool.len())]
                     };
-                    if flag == "--help" {
+                    if flag == "--help" || flag == "--quiet" {
                         v.push(flag.to_string());
                     } else if glued {
                         v.push(format!("{flag}={value}"));
@@ -228,6 +270,16 @@ pub(crate) fn cheap(args: &[String]) -> bool {
             100.0,
             3f64.powi(args.iter().filter(|a| a.starts_with("--set")).count() as i32),
         ),
+        // An optimisation is cheap only with a few evaluations (each one
+        // cycle at 1 kHz, two choice combinations at most here).
+        "optimize" => {
+            return value_of(args, "--evaluations")
+                .and_then(|v| v.parse::<f64>().ok())
+                .is_none_or(|n| n <= 3.0)
+                && value_of(args, "--evaluations").is_some()
+                || value_of(args, "--objective").is_none()
+                || !args.iter().any(|a| a.starts_with("--vary"));
+        }
         _ => return true,
     };
     let rate: f64 = value_of(args, "--rate")
@@ -247,7 +299,9 @@ pub(crate) fn cheap(args: &[String]) -> bool {
 pub(crate) fn every_flag_with_every_value_of_its_kind_fails_cleanly() {
     scratch();
     let mut ran = 0;
-    for cmd in ["fk", "ik", "check", "simulate", "report", "export", "sweep"] {
+    for cmd in [
+        "fk", "ik", "check", "simulate", "report", "export", "sweep", "optimize",
+    ] {
         for &(flag, values) in flags(cmd) {
             for value in values {
                 let mut args: Vec<String> = vec![cmd.into()];
@@ -261,6 +315,7 @@ pub(crate) fn every_flag_with_every_value_of_its_kind_fails_cleanly() {
                     ("ik", "--leg") => Some(("--foot", "0.09,0.05")),
                     ("ik", _) => Some(("--leg", "2")),
                     ("sweep", "--set") => None,
+                    ("optimize", _) => None,
                     ("sweep", _) => Some(("--set", "trunk.mass=0.1,0.2")),
                     ("simulate" | "report", "--rate") => None,
                     ("simulate" | "report", _) => Some(("--rate", "10")),
@@ -272,7 +327,22 @@ pub(crate) fn every_flag_with_every_value_of_its_kind_fails_cleanly() {
                         args.extend(["--foot".to_string(), "0.09,0.05".to_string()]);
                     }
                 }
-                args.extend([flag.to_string(), value.to_string()]);
+                if flag == "--quiet" {
+                    args.push(flag.to_string());
+                } else {
+                    args.extend([flag.to_string(), value.to_string()]);
+                }
+                if cmd == "optimize" {
+                    for (f, v) in [
+                        ("--objective", "peak-torque"),
+                        ("--vary", "gait.stroke=0.02..0.04"),
+                        ("--evaluations", "2"),
+                    ] {
+                        if f != flag {
+                            args.extend([f.to_string(), v.to_string()]);
+                        }
+                    }
+                }
                 if cheap(&args) {
                     run(&args).unwrap_or_else(|e| panic!("{args:?}: {e}")).ok();
                     ran += 1;
@@ -318,6 +388,7 @@ proptest! {
         for cmd in [
             &["check"][..], &["fk"], &["ik"], &["simulate", "--rate", "1"], &["report", "--rate", "1"],
             &["export", "urdf"], &["sweep", "--set", "trunk.mass=1,2", "--rate", "1"],
+            &["optimize", "--objective", "peak-torque", "--vary", "gait.stroke=0.02..0.04", "--evaluations", "1", "--quiet"],
         ] {
             let mut args: Vec<String> = cmd.iter().map(|s| s.to_string()).collect();
             args.insert(1 + usize::from(cmd[0] == "export"), p.clone());
