@@ -188,3 +188,39 @@ fn the_fastest_cycle_passes_the_check_and_one_percent_faster_fails_it() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("no [motors] section"), "{}", stderr(&o));
 }
+
+/// The torque-speed plot: in the pictures and report.html of a run with
+/// `[motors]`, absent without, and removed when a run without motors
+/// replaces one with them in the same folder.
+#[test]
+fn torque_speed_plot_only_with_motors() {
+    let dir = tempdir("motors-torque-speed");
+    let sg90 = servo("sg90");
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            sg90.to_str().unwrap(),
+            "--rate",
+            "100",
+            "-o",
+            "run",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let png = std::fs::read(dir.join("run/torque-speed.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"));
+    let svg = std::fs::read_to_string(dir.join("run/torque-speed.svg")).unwrap();
+    assert!(
+        svg.contains("TowerPro SG90 @ 4.8 V"),
+        "the panels name the motor"
+    );
+    let html = std::fs::read_to_string(dir.join("run/report.html")).unwrap();
+    assert!(html.contains(r#"id="torque-speed""#), "report.html");
+    let o = tripod(&dir, &["simulate", "--rate", "100", "-o", "run"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!dir.join("run/torque-speed.png").exists());
+    assert!(!dir.join("run/torque-speed.svg").exists());
+    let html = std::fs::read_to_string(dir.join("run/report.html")).unwrap();
+    assert!(!html.contains(r#"id="torque-speed""#), "report.html");
+}

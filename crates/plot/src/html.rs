@@ -33,6 +33,8 @@ pub(crate) struct Page<'a> {
     pub gait: Image,
     pub paths: Image,
     pub workspace: Image,
+    /// The torque-speed plot, with `[motors]`.
+    pub torque_speed: Option<Image>,
 }
 
 const CSS: &str = r#"
@@ -543,6 +545,15 @@ pub(crate) fn report(page: &Page<'_>) -> String {
         "reachable workspace of each leg",
         "fig-workspace",
     );
+    if let Some(ts) = &page.torque_speed {
+        out.push_str(r#"<h2 id="torque-speed">Motors: torque-speed</h2>"#);
+        img(
+            &mut out,
+            ts,
+            "operating points over each motor's envelope",
+            "fig-torque-speed",
+        );
+    }
     tables(&mut out, &page.run.stats, page.run.settings.cycles);
     let _ = write!(
         out,

@@ -13,6 +13,7 @@
 //! | `gait.png`, `gait.svg` | the gait diagram: which leg swings when |
 //! | `paths.png`, `paths.svg` | the body's and every foot's path on the wall, world frame, equal axis scales |
 //! | `workspace.png`, `workspace.svg` | each leg's reachable workspace on both IK branches with the planned foot path and the trunk |
+//! | `torque-speed.png`, `.svg` | only with `[motors]`: per leg and joint, every sample's (speed, torque) over its motor's envelope, with the rated torque lines |
 //! | `climb.svg` | an animation of the robot climbing (SMIL, plays in any browser) |
 //! | `report.html` | one self-contained page: the parameters, every picture, the robot with a time slider and a cursor on the torque plots, and the tables of `tripod report` |
 //!
@@ -187,6 +188,10 @@ pub const FILE_NAMES: [&str; 14] = [
     "report.html",
 ];
 
+/// The files [`render_all`] adds when the config has `[motors]` (after
+/// `workspace.svg`).
+pub const MOTOR_FILE_NAMES: [&str; 2] = ["torque-speed.png", "torque-speed.svg"];
+
 const FONT_FAMILY: &str = "sans-serif";
 
 /// Registers the embedded font family with plotters, once per process.
@@ -202,8 +207,9 @@ fn ensure_font() -> Result<(), Error> {
 
 /// Renders every picture, the animation and the report of `run` for the
 /// robot `cfg` (the config that made it: the caller checks that against
-/// the run's settings) in memory, in the order of [`FILE_NAMES`]; writes
-/// nothing.
+/// the run's settings) in memory, in the order of [`FILE_NAMES`] (with
+/// [`MOTOR_FILE_NAMES`] after `workspace.svg` when `cfg` has `[motors]`);
+/// writes nothing.
 ///
 /// Fails with [`Error::Font`] or [`Error::Draw`] when drawing fails.
 pub fn render_all(run: &Run, cfg: &RobotConfig, opts: &Options) -> Result<Vec<Output>, Error> {
@@ -232,6 +238,13 @@ pub fn render_all(run: &Run, cfg: &RobotConfig, opts: &Options) -> Result<Vec<Ou
     push_pair("paths", &paths);
     let ws = pictures::workspace::workspace(run, cfg, &made, opts.workspace_grid)?;
     push_pair("workspace", &ws);
+    let torque_speed = match &cfg.motors {
+        Some(m) => Some(pictures::torque_speed::torque_speed(run, &made, m)?),
+        None => None,
+    };
+    if let Some(r) = &torque_speed {
+        push_pair("torque-speed", r);
+    }
     let frames = anim::Frames::new(run, cfg, opts.fps);
     out.push(Output {
         name: "climb.svg".into(),
@@ -254,6 +267,9 @@ pub fn render_all(run: &Run, cfg: &RobotConfig, opts: &Options) -> Result<Vec<Ou
         gait: image(&gait, "gait", true),
         paths: image(&paths, "paths", false),
         workspace: image(&ws, "workspace", false),
+        torque_speed: torque_speed
+            .as_ref()
+            .map(|r| image(r, "torque-speed", false)),
     };
     out.push(Output {
         name: "report.html".into(),

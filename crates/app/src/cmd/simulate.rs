@@ -33,6 +33,7 @@ pub struct SimulateArgs {
 pub fn run_files() -> Vec<&'static str> {
     let mut v = vec![tripod_record::CSV_FILE, tripod_record::MANIFEST_FILE];
     v.extend(tripod_plot::FILE_NAMES);
+    v.extend(tripod_plot::MOTOR_FILE_NAMES);
     v
 }
 
