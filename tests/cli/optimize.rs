@@ -396,7 +396,7 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
         (
             &["--objective", "peak", "--vary", "gait.stroke=0.01..0.02"],
             2,
-            "--objective: `peak` is not an objective (allowed: peak-torque, rms-torque, energy-per-metre, cycle-time, required-adhesion",
+            "--objective: `peak` is not an objective (allowed: peak-torque, peak-hip-torque, peak-knee-torque, rms-torque, energy-per-metre, cycle-time, required-adhesion",
         ),
         (
             &[

@@ -32,16 +32,20 @@ pub const MAX_EVALUATIONS: usize = 100_000;
 pub const MAX_CHOICE_COMBINATIONS: usize = 64;
 
 /// The objectives, by their command-line names.
-pub const OBJECTIVES: [&str; 5] = [
+pub const OBJECTIVES: [&str; 7] = [
     "peak-torque",
+    "peak-hip-torque",
+    "peak-knee-torque",
     "rms-torque",
     "energy-per-metre",
     "cycle-time",
     "required-adhesion",
 ];
 
-const ALLOWED_OBJECTIVES: &str =
-    "peak-torque, rms-torque, energy-per-metre, cycle-time, required-adhesion, or NAME=WEIGHT,...";
+const ALLOWED_OBJECTIVES: &str = "peak-torque, peak-hip-torque, peak-knee-torque, rms-torque, energy-per-metre, cycle-time, required-adhesion, or NAME=WEIGHT,...";
+
+/// The index of required-adhesion in [`OBJECTIVES`].
+const ADHESION: usize = 6;
 
 /// One term of the objective: a metric and its weight.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,7 +113,7 @@ impl Objective {
 
     /// Whether a term needs the stability analysis.
     pub fn needs_stability(&self) -> bool {
-        self.terms.iter().any(|t| t.metric == 4)
+        self.terms.iter().any(|t| t.metric == ADHESION)
     }
 
     /// The objective's value for `m`.
@@ -140,6 +144,10 @@ impl Objective {
 pub struct Metrics {
     /// Largest |total torque| of any joint over the cycle, N m.
     pub peak_torque: Real,
+    /// Largest |torque| of any hip (joint 1) over the cycle, N m.
+    pub peak_hip_torque: Real,
+    /// Largest |torque| of any knee (joint 2) over the cycle, N m.
+    pub peak_knee_torque: Real,
     /// Largest RMS torque of any joint over the cycle, N m.
     pub rms_torque: Real,
     /// `sum over joints of integral |tau q'| dt` over one cycle, divided by
@@ -161,9 +169,11 @@ impl Metrics {
     pub fn metric(&self, k: usize) -> Option<Real> {
         match k {
             0 => Some(self.peak_torque),
-            1 => Some(self.rms_torque),
-            2 => Some(self.energy_per_metre),
-            3 => Some(self.cycle_time),
+            1 => Some(self.peak_hip_torque),
+            2 => Some(self.peak_knee_torque),
+            3 => Some(self.rms_torque),
+            4 => Some(self.energy_per_metre),
+            5 => Some(self.cycle_time),
             _ => self.required_adhesion,
         }
     }
@@ -212,8 +222,15 @@ pub fn evaluate(cfg: &RobotConfig) -> Result<Metrics, Infeasible> {
     let peak_torque = j.clone().map(|s| s.total.peak()).fold(0.0, Real::max);
     let rms_torque = j.clone().map(|s| s.total.rms()).fold(0.0, Real::max);
     let energy: Real = j.map(|s| s.energy_abs).sum();
+    let peak_of = |k: usize| {
+        (0..3)
+            .map(|l| stats.joints[l][k].total.peak())
+            .fold(0.0, Real::max)
+    };
     Ok(Metrics {
         peak_torque,
+        peak_hip_torque: peak_of(0),
+        peak_knee_torque: peak_of(1),
         rms_torque,
         energy_per_metre: energy / cfg.gait.stroke,
         cycle_time: cfg.gait.cycle_time,
@@ -413,9 +430,9 @@ pub fn rows(obj: &Objective, before: Option<&Metrics>, after: &Metrics) -> Vec<R
         before: before.map(|m| obj.value(m)),
         after: Some(obj.value(after)),
     }];
-    let units = ["N m", "N m", "J/m", "s", "N"];
+    let units = ["N m", "N m", "N m", "N m", "J/m", "s", "N"];
     for (k, name) in OBJECTIVES.iter().enumerate() {
-        if k == 4 && after.required_adhesion.is_none() {
+        if k == ADHESION && after.required_adhesion.is_none() {
             continue;
         }
         rows.push(Row {

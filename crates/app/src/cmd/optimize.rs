@@ -22,9 +22,10 @@ use tripod_optimize::{Infeasible, Options, Point, Problem, minimize};
 pub struct OptimizeArgs {
     /// Robot config (TOML) to start from; default: the embedded paper robot.
     pub config: Option<PathBuf>,
-    /// What to minimise: peak-torque, rms-torque, energy-per-metre,
-    /// cycle-time or required-adhesion (only with contacts configured), or a
-    /// weighted sum such as `peak-torque=1,rms-torque=0.5`.
+    /// What to minimise: peak-torque (any joint), peak-hip-torque,
+    /// peak-knee-torque, rms-torque (the largest joint RMS),
+    /// energy-per-metre, cycle-time or required-adhesion (only with contacts
+    /// configured), or a weighted sum such as `peak-torque=1,rms-torque=0.5`.
     #[arg(long, value_name = "NAME[=WEIGHT],...")]
     pub objective: String,
     /// A config key to vary, by the dotted path of `tripod sweep --set`
@@ -163,7 +164,7 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
         return Err(arg(
             "--objective",
             format!(
-                "required-adhesion needs contacts, and {} has no [surface] or legs[i].contact (allowed here: peak-torque, rms-torque, energy-per-metre, cycle-time)",
+                "required-adhesion needs contacts, and {} has no [surface] or legs[i].contact (allowed here: peak-torque, peak-hip-torque, peak-knee-torque, rms-torque, energy-per-metre, cycle-time)",
                 escape(&base.source)
             ),
         ));
@@ -281,6 +282,8 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
             ),
         });
     };
+    // The optimised config is named by the file it is written to.
+    cfg_after.source = args.out.join(FILES[0]).display().to_string();
     let mut choices_after = solution.choices.clone();
     // Never worse than the config as given: if that scores better (a small
     // budget), it is the answer, unedited.
