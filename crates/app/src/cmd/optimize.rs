@@ -348,15 +348,14 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
         files: FILES.iter().map(|s| s.to_string()).collect(),
     };
 
-    let written = (|| {
+    (|| {
         let dir = folder.staging();
         crate::output::write_atomic(&dir.join(FILES[0]), text.as_bytes())?;
         let body = json(&report)?;
         crate::output::write_atomic(&dir.join(FILES[1]), body.as_bytes())?;
-        write_pictures(dir, base, before.as_ref().ok(), &cfg_after, &after, &report)
+        write_pictures(dir, base, before.as_ref().ok(), &cfg_after, &report)
     })()
     .map_err(|e| folder.unstage(e))?;
-    let _ = written;
     folder.commit()?;
 
     match args.format {
@@ -392,7 +391,7 @@ fn base_choices(doc: &Document, vary: &[Vary]) -> Option<Vec<usize>> {
 
 /// A run of `cfg` for its Figure 3 (one cycle, at most 20000 samples).
 fn run_of(cfg: &tripod_config::RobotConfig) -> Result<Option<tripod_record::Run>, AppError> {
-    let rate = (20_000.0 / cfg.gait.cycle_time).min(1000.0).max(1.0);
+    let rate = (20_000.0 / cfg.gait.cycle_time).clamp(1.0, 1000.0);
     let opts = crate::SimOptions {
         out: None,
         rate,
@@ -406,7 +405,6 @@ fn write_pictures(
     base: &tripod_config::RobotConfig,
     before: Option<&Metrics>,
     after_cfg: &tripod_config::RobotConfig,
-    _after: &Metrics,
     report: &OptimizeJson,
 ) -> Result<(), AppError> {
     let plot = |e| AppError::Plot { cause: e };
