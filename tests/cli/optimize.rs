@@ -464,10 +464,21 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
         assert!(e.contains(want), "{args:?}: {e}");
         assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
     }
-    // Without --vary or --objective: clap's usage error names the flag.
+    // Without --vary or --objective (and no [optimize]): the flag is named.
     let o = optimize(&dir, &["--objective", "peak-torque"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--vary"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--vary: nothing to vary"),
+        "{}",
+        stderr(&o)
+    );
+    let o = optimize(&dir, &["--vary", "gait.stroke=0.01..0.02"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--objective: no objective"),
+        "{}",
+        stderr(&o)
+    );
     assert!(
         !dir.join("results").exists(),
         "a failed run wrote its folder"
@@ -510,4 +521,87 @@ fn required_adhesion_is_minimised_with_contacts() {
     assert!(num(&row["after"]) > 0.0, "{row}");
     let o = tripod(&dir, &["check", "o/optimized.toml"]);
     assert!(o.status.success(), "{}", stderr(&o));
+}
+
+/// `[optimize]` in the config: its objective, variables, seed and budget
+/// are used when the flags are absent (flags win); bad values are config
+/// errors (exit 3) naming the file, line and key.
+#[test]
+fn the_optimize_section_of_a_config() {
+    let dir = tempdir("optimize-section");
+    let text = format!(
+        "{}\n[optimize]\nobjective = \"peak-hip-torque\"\nvary = [\"gait.stroke=0.015..0.04\", \"legs[3].foot[1]=-0.01..0.03\"]\nseed = 3\nevaluations = 16\n",
+        tripod_config::PAPER_ROBOT_TOML
+    );
+    std::fs::write(dir.join("opt.toml"), &text).unwrap();
+    let o = optimize(&dir, &["opt.toml", "--format", "json", "-o", "a"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["objective"], "peak-hip-torque");
+    assert_eq!(v["seed"], 3);
+    assert_eq!(v["budget"], 16);
+    assert_eq!(v["variables"].as_array().unwrap().len(), 2);
+    // The section survives into optimized.toml, which check and optimize read.
+    let edited = std::fs::read_to_string(dir.join("a/optimized.toml")).unwrap();
+    assert!(edited.contains("[optimize]\nobjective = \"peak-hip-torque\""));
+    let o = tripod(&dir, &["check", "a/optimized.toml"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Flags win.
+    let o = optimize(
+        &dir,
+        &[
+            "opt.toml",
+            "--objective",
+            "rms-torque",
+            "--vary",
+            "gait.stroke=0.02..0.03",
+            "--evaluations",
+            "8",
+            "--seed",
+            "4",
+            "--format",
+            "json",
+            "-o",
+            "b",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["objective"], "rms-torque");
+    assert_eq!(
+        (v["seed"].as_u64(), v["budget"].as_u64()),
+        (Some(4), Some(8))
+    );
+    assert_eq!(v["variables"].as_array().unwrap().len(), 1);
+    for (section, want) in [
+        (
+            "objective = \"peak\"\nvary = [\"gait.stroke=0.01..0.02\"]",
+            ":13: optimize.objective: `peak` is not an objective (allowed:",
+        ),
+        (
+            "objective = \"peak-torque\"\nvary = [\"gait.stroke=0.02..0.01\"]",
+            ":9: optimize.vary[1]: `gait.stroke=0.02..0.01`: the range 0.02 .. 0.01 is empty",
+        ),
+        (
+            "evaluations = 0",
+            "optimize.evaluations = 0 is out of range (allowed: 1 to 100000)",
+        ),
+        ("seed = -1", "optimize.seed = -1 is out of range"),
+        (
+            "objective = \"\"",
+            "optimize.objective = \"\" is out of range (allowed: printable text",
+        ),
+        ("budget = 3", "budget"),
+    ] {
+        let text = format!(
+            "{}\n[optimize]\n{section}\n",
+            tripod_config::PAPER_ROBOT_TOML
+        );
+        std::fs::write(dir.join("bad.toml"), &text).unwrap();
+        let o = optimize(&dir, &["bad.toml", "-o", "c"]);
+        assert_eq!(o.status.code(), Some(3), "{section}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains("bad.toml") && e.contains(want), "{section}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    }
 }

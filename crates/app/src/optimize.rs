@@ -24,10 +24,6 @@ use tripod_motor::MotorReport;
 use tripod_optimize::Infeasible;
 use tripod_sim::Stats;
 
-/// The most objective evaluations one run takes (per combination of
-/// discrete choices).
-pub const MAX_EVALUATIONS: usize = 100_000;
-
 /// The most combinations of discrete choices.
 pub const MAX_CHOICE_COMBINATIONS: usize = 64;
 

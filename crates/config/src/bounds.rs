@@ -219,6 +219,15 @@ pub const MOTORS: &[(&str, Bound)] = &[
     ("motors.*.efficiency", EFFICIENCY),
 ];
 
+/// The most characters of `optimize.objective` and of each `optimize.vary`.
+pub const OPTIMIZE_TEXT_MAX_CHARS: usize = 500;
+
+/// The most entries of `optimize.vary`.
+pub const OPTIMIZE_VARY_MAX: usize = 20;
+
+/// The range of `optimize.evaluations` (also `tripod optimize --evaluations`).
+pub const OPTIMIZE_EVALUATIONS: (i64, i64) = (1, 100_000);
+
 /// The most characters of the robot's `name`.
 pub const NAME_MAX_CHARS: usize = 200;
 

@@ -273,7 +273,21 @@ impl Document {
         let cfg = crate::parse_named(&format!("<{}, edited>", self.source), &text)?;
         let mut want = self.with_values(edits)?;
         want.source = cfg.source.clone();
-        if want != cfg {
+        // `[optimize]`'s words carry their line and column, which differ
+        // between the two texts: compare the words alone.
+        let words = |c: &RobotConfig| {
+            c.optimize.as_ref().map(|o| {
+                (
+                    o.objective.as_ref().map(|x| x.0.clone()),
+                    o.vary.iter().map(|x| x.0.clone()).collect::<Vec<_>>(),
+                    o.seed,
+                    o.evaluations,
+                )
+            })
+        };
+        let same_words = words(&want) == words(&cfg);
+        want.optimize = cfg.optimize.clone();
+        if want != cfg || !same_words {
             return Err(EditError::Key {
                 key: edits
                     .iter()

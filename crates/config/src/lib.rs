@@ -93,6 +93,23 @@ pub struct RobotConfig {
     /// `None` when the config has neither, and then no stability analysis
     /// runs (issue 11, `docs/stability.md`).
     pub stability: Option<Stability>,
+    /// `[optimize]`: `tripod optimize`'s objective and variables, when the
+    /// config names them (its flags take precedence).
+    pub optimize: Option<OptimizeSection>,
+}
+
+/// `[optimize]`, as written: the words are `tripod optimize`'s to check
+/// (docs/cli.md); each carries its line and column for the message.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct OptimizeSection {
+    /// `objective`, and where it is (line, column).
+    pub objective: Option<(String, (usize, usize))>,
+    /// Each `vary` entry, and where it is.
+    pub vary: Vec<(String, (usize, usize))>,
+    /// `seed`.
+    pub seed: Option<u64>,
+    /// `evaluations` (1 to 100000).
+    pub evaluations: Option<usize>,
 }
 
 /// The stability analysis's inputs (issue 11): gravity in space, each foot's

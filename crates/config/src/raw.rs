@@ -74,6 +74,20 @@ pub(crate) struct RawConfig {
     /// Issue 11: the surface and the stability analysis (absent: none).
     pub surface: Option<RawSurface>,
     pub motors: Option<S<RawMotors>>,
+    /// `tripod optimize`'s objective and variables (absent: flags only).
+    pub optimize: Option<S<RawOptimize>>,
+}
+
+/// `[optimize]`: what `tripod optimize` minimises over which keys, as its
+/// flags spell them (`objective = "peak-torque"`, `vary =
+/// ["gait.stroke=0.02..0.04"]`); the app checks the words.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawOptimize {
+    pub objective: Option<S<String>>,
+    pub vary: Option<S<Vec<S<String>>>>,
+    pub seed: Option<S<i64>>,
+    pub evaluations: Option<S<i64>>,
 }
 
 #[derive(Deserialize)]

@@ -4,8 +4,8 @@
 use super::common::Format;
 use crate::AppError;
 use crate::optimize::{
-    MAX_CHOICE_COMBINATIONS, MAX_EVALUATIONS, Metrics, Objective, Row, Vary, check_keys,
-    edit_reason, edits, evaluate, option_text, render_rows, rows,
+    MAX_CHOICE_COMBINATIONS, Metrics, Objective, Row, Vary, check_keys, edit_reason, edits,
+    evaluate, option_text, render_rows, rows,
 };
 use crate::output::{RunFolder, escape, json, num};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -26,27 +26,30 @@ pub struct OptimizeArgs {
     /// peak-knee-torque, rms-torque (the largest joint RMS),
     /// energy-per-metre, cycle-time or required-adhesion (only with contacts
     /// configured), or a weighted sum such as `peak-torque=1,rms-torque=0.5`.
+    /// Default: the config's `[optimize]` `objective`.
     #[arg(long, value_name = "NAME[=WEIGHT],...")]
-    pub objective: String,
+    pub objective: Option<String>,
     /// A config key to vary, by the dotted path of `tripod sweep --set`
     /// (1-based array elements): `KEY=LO..HI` for a number within bounds
     /// (e.g. `gait.stroke=0.02..0.04`, `legs[1].foot[1]=0.07..0.11`), or
     /// `KEY=A,B,...` for a choice among values (e.g.
     /// `legs[1].branch=positive,negative`). Repeat for several keys.
+    /// Default: the config's `[optimize]` `vary` list.
     #[arg(
         long = "vary",
         value_name = "KEY=LO..HI|KEY=A,B",
-        required = true,
         allow_hyphen_values = true
     )]
     pub vary: Vec<String>,
-    /// The seed of the search: the same seed gives the same result.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    /// The seed of the search: the same seed gives the same result
+    /// (default: the config's `[optimize]` `seed`, else 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Objective evaluations (designs simulated) per combination of
-    /// choices, 1 to 100000.
-    #[arg(long, default_value_t = 600, allow_negative_numbers = true)]
-    pub evaluations: i64,
+    /// choices, 1 to 100000 (default: the config's `[optimize]`
+    /// `evaluations`, else 600).
+    #[arg(long, allow_negative_numbers = true)]
+    pub evaluations: Option<i64>,
     /// Output folder: optimized.toml (the optimised config, comments
     /// kept), optimize.json, Figure 3 before and after, report.html.
     #[arg(short = 'o', long, default_value = "results/optimize")]
@@ -140,26 +143,72 @@ fn arg(arg: &'static str, message: String) -> AppError {
 /// Runs `tripod optimize`.
 pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
     let started = Instant::now();
-    let objective = Objective::parse(&args.objective)?;
-    let budget = usize::try_from(args.evaluations)
+    let doc = Document::load_or_default(args.config.as_deref())?;
+    let base = doc.config();
+    let section = base.optimize.clone().unwrap_or_default();
+    // A word from the config's [optimize] fails as a config error naming
+    // the file, line, column and key (exit 3); from a flag, as a usage error.
+    let in_config = |e: AppError, key: String, at: (usize, usize)| match e {
+        AppError::Argument { message, .. } => AppError::Config(tripod_config::Error::Parse {
+            file: base.source.clone(),
+            line: at.0,
+            column: at.1,
+            key,
+            message,
+        }),
+        e => e,
+    };
+    let objective = match (&args.objective, &section.objective) {
+        (Some(o), _) => Objective::parse(o)?,
+        (None, Some((o, at))) => {
+            Objective::parse(o).map_err(|e| in_config(e, "optimize.objective".into(), *at))?
+        }
+        (None, None) => {
+            return Err(arg(
+                "--objective",
+                format!(
+                    "no objective: give --objective or `objective` in the config's [optimize] (allowed: {})",
+                    crate::optimize::OBJECTIVES.join(", ")
+                ),
+            ));
+        }
+    };
+    let (lo, hi) = tripod_config::bounds::OPTIMIZE_EVALUATIONS;
+    let evaluations = args
+        .evaluations
+        .or(section.evaluations.map(|n| n as i64))
+        .unwrap_or(600);
+    let budget = usize::try_from(evaluations)
         .ok()
-        .filter(|n| (1..=MAX_EVALUATIONS).contains(n))
+        .filter(|&n| n >= lo as usize && n <= hi as usize)
         .ok_or_else(|| {
             arg(
                 "--evaluations",
-                format!(
-                    "{} is out of range (allowed: 1 to {MAX_EVALUATIONS})",
-                    args.evaluations
-                ),
+                format!("{evaluations} is out of range (allowed: {lo} to {hi})"),
             )
         })?;
-    let vary = args
-        .vary
-        .iter()
-        .map(|s| Vary::parse(s))
-        .collect::<Result<Vec<_>, _>>()?;
-    let doc = Document::load_or_default(args.config.as_deref())?;
-    let base = doc.config();
+    let seed = args.seed.or(section.seed).unwrap_or(1);
+    let vary = if args.vary.is_empty() {
+        section
+            .vary
+            .iter()
+            .enumerate()
+            .map(|(i, (v, at))| {
+                Vary::parse(v).map_err(|e| in_config(e, format!("optimize.vary[{}]", i + 1), *at))
+            })
+            .collect::<Result<Vec<_>, _>>()?
+    } else {
+        args.vary
+            .iter()
+            .map(|s| Vary::parse(s))
+            .collect::<Result<Vec<_>, _>>()?
+    };
+    if vary.is_empty() {
+        return Err(arg(
+            "--vary",
+            "nothing to vary: give --vary KEY=LO..HI or KEY=A,B,..., or `vary` in the config's [optimize]".into(),
+        ));
+    }
     if objective.needs_stability() && base.stability.is_none() {
         return Err(arg(
             "--objective",
@@ -230,7 +279,7 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
         bar.set_style(style);
     }
     let options = Options {
-        seed: args.seed,
+        seed,
         max_evaluations: budget,
         tolerance: 1e-9,
         ..Options::default()
@@ -335,7 +384,7 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
         schema: "tripod.optimize.v1",
         source: base.source.clone(),
         objective: objective.describe(),
-        seed: args.seed,
+        seed,
         budget,
         evaluations: solution.evaluations,
         infeasible: solution.infeasible,
