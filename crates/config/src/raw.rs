@@ -77,6 +77,8 @@ pub(crate) struct RawConfig {
     /// Issue 12: the CG's path, the heading, the footholds (absent: the
     /// straight climb along `gait.direction`).
     pub path: Option<S<RawPath>>,
+    /// `tripod optimize`'s objective and variables (absent: flags only).
+    pub optimize: Option<S<RawOptimize>>,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
@@ -135,6 +137,18 @@ pub(crate) struct RawPath {
     pub heading_points: Option<S<Vec<S<Arr<2>>>>>,
     pub footholds: Option<S<RawFootholds>>,
     pub foothold_radius: Option<S<Real>>,
+}
+
+/// `[optimize]`: what `tripod optimize` minimises over which keys, as its
+/// flags spell them (`objective = "peak-torque"`, `vary =
+/// ["gait.stroke=0.02..0.04"]`); the app checks the words.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawOptimize {
+    pub objective: Option<S<String>>,
+    pub vary: Option<S<Vec<S<String>>>>,
+    pub seed: Option<S<i64>>,
+    pub evaluations: Option<S<i64>>,
 }
 
 #[derive(Deserialize)]
