@@ -3,7 +3,7 @@
 
     pip install pin            # Pinocchio's wheels on PyPI (numpy comes with it)
     cargo build --release -p tripod
-    python3 tests/pinocchio_check.py target/release/tripod
+    python3 tests/pinocchio_check.py target/release/tripod [cases.json]
 
 1. Loads the exported URDF with a fixed base and checks that Pinocchio's
    forward kinematics puts every foot where `tripod fk --leg N --joints=...`
@@ -25,10 +25,25 @@
 4. When roboticstoolbox-python is installed (optional: CI does not install
    it), its gravload on the same URDF equals Pinocchio's gravity torques.
 
+5. A turning trunk: given a JSON file of cases computed by tripod's own tick
+   (`tripod_dynamics::robot_torques`, written by tests/python_checks.rs and
+   passed as the second argument), loads the floating-base URDF, sets the
+   free-flyer's orientation to the heading psi about the wall normal, its
+   velocity to (R^T v_b, psi' z) and its acceleration to
+   (R^T a_b - omega x R^T v_b, psi'' z) (Pinocchio's free-flyer velocity and
+   acceleration are in the trunk's local frame), runs `pin.rnea` and
+   subtracts J_foot^T f for every support foot with tripod's foot force f
+   ({W}). Every leg joint's torque must equal tripod's total, and the
+   free-flyer's in-plane rows (force x, y and moment z, local frame) must
+   equal tripod's residual (zero up to round-off with two or three feet):
+   the foot forces balance the whole robot, the trunk's yaw inertia
+   included. Without the file this check is not run.
+
 Exits non-zero on a mismatch. docs/urdf.md explains the frames.
 """
 
 import csv
+import json
 import os
 import re
 import subprocess
@@ -162,13 +177,72 @@ def check_rtb(urdf):
     return worst < 1e-9
 
 
+def yaw_quaternion(psi):
+    return np.array([0.0, 0.0, np.sin(psi / 2), np.cos(psi / 2)])  # x, y, z, w
+
+
+def check_turning(urdf, cases_path):
+    if cases_path is None:
+        print("turning trunk: not run (no cases file; `cargo test -p tripod --test python_checks` writes one)")
+        return True
+    with open(cases_path) as f:
+        spec = json.load(f)
+    model = pin.buildModelFromUrdf(urdf)
+    model.gravity.linear = np.array([spec["gravity"][0], spec["gravity"][1], 0.0])
+    data = model.createData()
+    root = model.joints[model.getJointId("trunk_floating")]
+    assert root.nq == 7 and root.nv == 6
+    worst_tau, worst_base, scale, n = 0.0, 0.0, 0.0, 0
+    for c in spec["cases"]:
+        psi, rate, acc = c["heading"], c["heading_rate"], c["heading_acc"]
+        rot = np.array([[np.cos(psi), -np.sin(psi), 0], [np.sin(psi), np.cos(psi), 0], [0, 0, 1]])
+        q, v, a = pin.neutral(model), np.zeros(model.nv), np.zeros(model.nv)
+        q[root.idx_q:root.idx_q + 3] = [0.3, -0.2, 0.05]  # anywhere: nothing depends on it
+        q[root.idx_q + 3:root.idx_q + 7] = yaw_quaternion(psi)
+        omega = np.array([0.0, 0.0, rate])
+        v_local = rot.T @ np.array([*c["body_velocity"], 0.0])
+        a_local = rot.T @ np.array([*c["body_acceleration"], 0.0]) - np.cross(omega, v_local)
+        v[root.idx_v:root.idx_v + 6] = [*v_local, *omega]
+        a[root.idx_v:root.idx_v + 6] = [*a_local, 0.0, 0.0, acc]
+        for leg in (1, 2, 3):
+            for j, name in ((0, "hip"), (1, "knee")):
+                jt = model.joints[model.getJointId(f"leg{leg}_{name}")]
+                q[jt.idx_q] = c["q"][leg - 1][j]
+                v[jt.idx_v] = c["qd"][leg - 1][j]
+                a[jt.idx_v] = c["qdd"][leg - 1][j]
+        tau = pin.rnea(model, data, q, v, a).copy()
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for leg in (1, 2, 3):
+            if c["support"][leg - 1]:
+                jac = pin.getFrameJacobian(model, data, model.getFrameId(f"leg{leg}_foot"), pin.LOCAL_WORLD_ALIGNED)
+                f = np.array([*c["feet"][leg - 1], 0.0, 0.0, 0.0, 0.0])
+                tau -= jac.T @ f
+        for leg in (1, 2, 3):
+            idx = [model.joints[model.getJointId(f"leg{leg}_{n}")].idx_v for n in ("hip", "knee")]
+            want = np.array(c["tau"][leg - 1])
+            worst_tau = max(worst_tau, np.abs(tau[idx] - want).max())
+            scale = max(scale, np.abs(want).max())
+            n += 2
+        base = tau[root.idx_v:root.idx_v + 6]
+        res = c["residual"]
+        res_local = rot.T @ np.array([res[0], res[1], 0.0])
+        worst_base = max(worst_base, abs(base[0] - res_local[0]), abs(base[1] - res_local[1]), abs(base[5] - res[2]))
+    print(f"turning trunk: largest |pinocchio - tripod| over {n} joint torques of {len(spec['cases'])} cases"
+          f" (heading, psi', psi'', v_b, a_b, load weights): {worst_tau:.3e} N m (largest torque {scale:.3e} N m);"
+          f" free-flyer in-plane wrench minus tripod's residual: {worst_base:.3e}")
+    return worst_tau < 1e-12 and worst_base < 1e-11
+
+
 def main():
     with tempfile.TemporaryDirectory() as cwd:
         urdf = os.path.join(cwd, "tripod.urdf")
         tripod("export", "urdf", "-o", urdf, cwd=cwd)
         floating = os.path.join(cwd, "floating.urdf")
         tripod("export", "urdf", "--floating-base", "-o", floating, cwd=cwd)
-        ok = check_fk(urdf, cwd) & check_rnea(urdf, cwd) & check_floating(floating, urdf) & check_rtb(urdf)
+        cases = os.path.abspath(sys.argv[2]) if len(sys.argv) > 2 else None
+        ok = (check_fk(urdf, cwd) & check_rnea(urdf, cwd) & check_floating(floating, urdf) & check_rtb(urdf)
+              & check_turning(floating, cases))
     print("pinocchio", pin.__version__, "agrees with tripod" if ok else "DISAGREES with tripod")
     sys.exit(0 if ok else 1)
 
