@@ -215,8 +215,12 @@ pub(crate) struct Arms {
 /// and its two links' mass properties.
 ///
 /// # Frames
-/// Positions, forces and moments are in the body frame `{B}` (origin at the
-/// trunk's centroid, axes parallel to the wall's); moments are about `+z`.
+/// Positions and moments are in the body frame `{B}` (origin at the
+/// trunk's centroid, axes turned from the wall's by the trunk's heading,
+/// [`Yaw`]); moments are about `+z`. The vector inputs (body acceleration,
+/// gravity, foot force) are in `{W}`; the closed forms rotate them into
+/// `{B}` axes. [`LegDynamics::torques_turning`] adds the turning's terms
+/// ([`LegDynamics::turning_terms`], `docs/dynamics.md` "A turning trunk").
 ///
 /// # Model
 /// With `q = [theta2, theta3]`, the link angles `phi1 = theta1 + theta2` and
