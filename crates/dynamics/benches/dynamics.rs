@@ -112,6 +112,42 @@ fn bench_tick(c: &mut Criterion) {
             b.iter(|| robot_torques(&m, &mut data, black_box(&s), &mut out).unwrap())
         });
     }
+    // A turning trunk with a load transfer under way (three feet, one
+    // weight 0.4: the penalised paths).
+    for (name, reactions, support, load) in [
+        (
+            "rigid body, min-torque, two feet, turning",
+            ReactionRule::MinTorque,
+            two,
+            [1.0; 3],
+        ),
+        (
+            "rigid body, min-norm, three feet, turning, weight 0.4",
+            ReactionRule::MinNorm,
+            [true; 3],
+            [0.4, 1.0, 1.0],
+        ),
+        (
+            "rigid body, min-torque, three feet, turning, weight 0.4",
+            ReactionRule::MinTorque,
+            [true; 3],
+            [0.4, 1.0, 1.0],
+        ),
+    ] {
+        let m = DynamicsModel::new(&legs(), &params(TorqueModel::RigidBody, reactions)).unwrap();
+        let mut data = DynamicsData::new();
+        let mut out = RobotTorques::default();
+        let s = RobotState {
+            heading: 0.5,
+            heading_rate: 0.3,
+            heading_acc: 0.2,
+            load,
+            ..RobotState::from_joints(&m, &joints(), Vec2::new(0.0, 0.2), support)
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| robot_torques(&m, &mut data, black_box(&s), &mut out).unwrap())
+        });
+    }
     g.finish();
 }
 

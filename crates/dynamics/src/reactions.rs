@@ -174,7 +174,9 @@ impl ReactionProblem {
         if w >= 1.0 {
             0.0
         } else {
-            (1.0 / w - 1.0) * self.feet[i].jacobian.norm_squared()
+            // A subnormal weight counts as the smallest normal one, so that
+            // `1 / w` stays finite.
+            (1.0 / w.max(Real::MIN_POSITIVE) - 1.0) * self.feet[i].jacobian.norm_squared()
         }
     }
 

@@ -439,3 +439,36 @@ fn turning_weighted_tick_allocates_nothing() {
         }
     }
 }
+
+/// The smallest weights stay finite under both rules (no `1 / w` overflow)
+/// and carry next to nothing.
+#[test]
+fn subnormal_weights_stay_finite() {
+    let legs = paper_legs();
+    for reactions in [ReactionRule::MinNorm, ReactionRule::MinTorque] {
+        let params = paper_params(TorqueModel::RigidBody, reactions, uniform_links());
+        let model = DynamicsModel::new(&legs, &params).unwrap();
+        let joints = [JointState {
+            q: [0.3, 0.9],
+            qd: [0.2, -0.4],
+            qdd: [0.5, 1.0],
+        }; 3];
+        for support in [[true; 3], [false, true, true]] {
+            for w in [1e-310, Real::MIN_POSITIVE, 1e-300] {
+                let s = RobotState {
+                    load: [1.0, 1.0, w],
+                    ..RobotState::from_joints(&model, &joints, Vec2::new(0.0, 0.2), support)
+                };
+                let (out, _) = tick(&model, &s);
+                assert!(out.feet.iter().all(|f| f.x.is_finite() && f.y.is_finite()));
+                if support == [true; 3] {
+                    assert!(
+                        out.feet[2].norm() < 1e-250,
+                        "{reactions:?} {w:e}: {:?}",
+                        out.feet[2]
+                    );
+                }
+            }
+        }
+    }
+}
