@@ -441,7 +441,9 @@ fn turning_weighted_tick_allocates_nothing() {
 }
 
 /// The smallest weights stay finite under both rules (no `1 / w` overflow)
-/// and carry next to nothing.
+/// and carry next to nothing: `MinNorm` exactly `w` times its share,
+/// `MinTorque` what the round-off of the penalised least squares leaves
+/// (about `eps / sqrt(rho)` of the force scale, `1e-155` N here).
 #[test]
 fn subnormal_weights_stay_finite() {
     let legs = paper_legs();
