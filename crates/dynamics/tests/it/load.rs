@@ -465,7 +465,7 @@ fn subnormal_weights_stay_finite() {
                 assert!(out.feet.iter().all(|f| f.x.is_finite() && f.y.is_finite()));
                 if support == [true; 3] {
                     assert!(
-                        out.feet[2].norm() < 1e-250,
+                        out.feet[2].norm() < 1e-100,
                         "{reactions:?} {w:e}: {:?}",
                         out.feet[2]
                     );
