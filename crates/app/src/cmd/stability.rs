@@ -16,8 +16,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use tripod_config::{RobotConfig, Stability};
 use tripod_contact::{
-    ContactProblem, Error as CErr, Foot, Objective, SafetyFactor, Vec2, Vec3, Wrench3,
-    safety_factor, solve,
+    ContactProblem, Error as CErr, Objective, SafetyFactor, Vec3, safety_factor, solve,
 };
 use tripod_sim::{Controller, Tick, TickData, tick};
 
@@ -83,26 +82,18 @@ fn fall_err(cfg: &RobotConfig, line: String) -> AppError {
     }
 }
 
-/// The contact problem of one tick.
-fn problem(st: &Stability, mass: f64, out: &Tick) -> ContactProblem {
+/// The contact problem of one tick ([`Stability::problem`]).
+pub(crate) fn problem(st: &Stability, mass: f64, out: &Tick) -> ContactProblem {
     let s = &out.gait;
     let req = out.torques.required;
-    let c = Vec3::new(s.body.x, s.body.y, s.body.z);
-    let force = Vec3::new(req.force.x, req.force.y, -mass * st.gravity.z);
-    let required = Wrench3 {
-        force,
-        moment: c.cross(&force) + Vec3::new(0.0, 0.0, req.moment),
-    };
-    let feet = std::array::from_fn(|i| Foot {
-        position: Vec2::new(s.legs[i].foot_world.x, s.legs[i].foot_world.y),
-        contact: st.contacts[i],
-        in_contact: s.legs[i].phase == tripod_gait::Phase::Support,
-    });
-    ContactProblem {
-        required,
-        feet,
-        safety_factor: st.safety_factor,
-    }
+    st.problem(
+        Vec3::new(s.body.x, s.body.y, s.body.z),
+        [req.force.x, req.force.y],
+        req.moment,
+        mass,
+        std::array::from_fn(|i| [s.legs[i].foot_world.x, s.legs[i].foot_world.y]),
+        std::array::from_fn(|i| s.legs[i].phase == tripod_gait::Phase::Support),
+    )
 }
 
 /// The analysis over one cycle; `None` without contacts. A fall is an error
