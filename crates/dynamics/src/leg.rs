@@ -172,7 +172,7 @@ impl LegDynamics {
     }
 
     /// The lever arms at joint angles `q` (the kinematics' pose: two `sin_cos`).
-    fn arms_q(&self, q: [Real; 2]) -> Arms {
+    pub(crate) fn arms_q(&self, q: [Real; 2]) -> Arms {
         self.arms(&self.leg.pose(q))
     }
 

@@ -16,6 +16,10 @@
 //! * [`solve_reactions`]: the wall's force on each support foot, with the
 //!   free internal force resolved by a [`ReactionRule`] rule (closed forms;
 //!   the tests check it against faer's dense QR and SVD).
+//! * [`LegDynamics::joint_wrenches`]: the whole wrench through each joint
+//!   in space ([`JointWrench`]): the joint torque about the axis and the
+//!   bearing's axial force and bending moment from the out-of-plane loads
+//!   (`docs/stability.md` section 11; the tests check it against [`rnea`]).
 //! * [`DynamicsModel`] + [`DynamicsData`] + [`robot_torques`]: the whole robot at one
 //!   instant, writing into caller-owned storage and allocating nothing.
 //!
@@ -100,11 +104,13 @@
 //! }
 //! ```
 
+mod bearing;
 mod leg;
 mod reactions;
 mod rnea;
 mod robot;
 
+pub use bearing::JointWrench;
 pub use leg::{JointState, LegDynamics, TorqueParts};
 pub use reactions::{FootInput, ReactionProblem, Reactions, Wrench, solve_reactions};
 pub use rnea::{BaseMotion, RneaData, RneaEnv, RneaModel, SpatialInertia, TipLoad, rnea};

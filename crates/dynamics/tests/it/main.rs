@@ -295,6 +295,9 @@ mod whole_robot;
 /// Errors.
 mod errors;
 
+/// The joints' bearing loads against the generic RNEA.
+mod bearing;
+
 /// The torque models and reaction rules parse their own names back; an
 /// unknown name lists the allowed ones.
 #[test]
