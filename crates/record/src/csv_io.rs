@@ -1,6 +1,9 @@
 //! `simulation.csv`: the one writer and the one reader.
 
-use crate::{COMPONENTS, Error, LegSample, Sample, check_samples};
+use crate::{
+    BearingLoad, COMPONENTS, Error, FootStability, LegSample, LegStability, Sample,
+    StabilitySample, check_samples,
+};
 use std::io::{Read, Write};
 use std::path::Path;
 use tripod_geometry::{Real, Vec2, Vec3};
@@ -56,6 +59,60 @@ pub fn columns() -> Vec<String> {
         c.push(format!("leg{l}_force_y_N"));
     }
     c
+}
+
+/// The stability group's robot-wide columns, in order.
+const STAB_HEAD: [&str; 3] = ["falls", "safety_factor", "line_moment_Nm"];
+/// The stability group's columns of one leg, after `legL_`, in order.
+const STAB_LEG: [&str; 11] = [
+    "normal_N",
+    "tangential_N",
+    "tilt_Nm",
+    "twist_Nm",
+    "holding_N",
+    "slip_margin_N",
+    "tilt_margin_Nm",
+    "hip_axial_N",
+    "hip_bending_Nm",
+    "knee_axial_N",
+    "knee_bending_Nm",
+];
+
+/// The optional stability column group (issue 11, docs/cli.md), written
+/// after [`columns`] when the run's config has contacts: `falls` (0 or 1),
+/// `safety_factor` (empty: unlimited), `line_moment_Nm` (empty unless
+/// exactly two feet are on the surface), then per leg L = 1, 2, 3:
+/// `legL_normal_N`, `legL_tangential_N`, `legL_tilt_Nm`, `legL_twist_Nm`,
+/// `legL_holding_N`, `legL_slip_margin_N`, `legL_tilt_margin_Nm` (the two
+/// margins empty without their limit), `legL_hip_axial_N`,
+/// `legL_hip_bending_Nm`, `legL_knee_axial_N`, `legL_knee_bending_Nm`;
+/// every leg field is empty at a falling sample.
+pub fn stability_columns() -> Vec<String> {
+    let mut c: Vec<String> = STAB_HEAD.iter().map(|s| s.to_string()).collect();
+    for l in 1..=3 {
+        for name in STAB_LEG {
+            c.push(format!("leg{l}_{name}"));
+        }
+    }
+    c
+}
+
+/// One leg's stability numbers in column order (`None`: an empty field).
+fn stab_numbers(l: &LegStability) -> [Option<Real>; 11] {
+    let f = &l.foot;
+    [
+        Some(f.normal),
+        Some(f.tangential),
+        Some(f.tilt),
+        Some(f.twist),
+        Some(f.required_holding),
+        f.slip_margin,
+        f.tilt_margin,
+        Some(l.bearing[0].axial),
+        Some(l.bearing[0].bending),
+        Some(l.bearing[1].axial),
+        Some(l.bearing[1].bending),
+    ]
 }
 
 /// The numbers of one leg in column order, after its phase.
@@ -128,14 +185,31 @@ fn leg_from(swing: bool, v: &[Real; PER_LEG - 1]) -> LegSample {
 /// is allocated per row.
 pub struct CsvWriter<W: Write> {
     w: csv::Writer<W>,
+    stability: bool,
 }
 
 impl<W: Write> CsvWriter<W> {
     /// Starts the CSV on `w` with the header ([`columns`]).
     pub fn new(w: W) -> std::io::Result<Self> {
+        Self::create(w, false)
+    }
+
+    /// Starts the CSV on `w` with the header [`columns`] followed by
+    /// [`stability_columns`]; each row then carries its sample's
+    /// [`Sample::stability`] (a sample without one is written as not
+    /// falling, with empty fields).
+    pub fn with_stability(w: W) -> std::io::Result<Self> {
+        Self::create(w, true)
+    }
+
+    fn create(w: W, stability: bool) -> std::io::Result<Self> {
         let mut w = csv::Writer::from_writer(w);
-        w.write_record(columns()).map_err(io)?;
-        Ok(Self { w })
+        let mut names = columns();
+        if stability {
+            names.extend(stability_columns());
+        }
+        w.write_record(names).map_err(io)?;
+        Ok(Self { w, stability })
     }
 
     /// Writes one sample as one row.
@@ -167,6 +241,30 @@ impl<W: Write> CsvWriter<W> {
                 .map_err(io)?;
             for v in leg_numbers(l) {
                 w.write_field(buf.format(v + 0.0)).map_err(io)?;
+            }
+        }
+        if self.stability {
+            let st = s.stability.unwrap_or_default();
+            w.write_field(if st.falls { "1" } else { "0" }).map_err(io)?;
+            let mut opt = |v: Option<Real>| match v {
+                Some(v) => w.write_field(buf.format(v + 0.0)).map_err(io),
+                None => w.write_field("").map_err(io),
+            };
+            opt(st.safety_factor)?;
+            opt(st.line_moment)?;
+            for i in 0..3 {
+                match &st.legs {
+                    Some(legs) => {
+                        for v in stab_numbers(&legs[i]) {
+                            opt(v)?;
+                        }
+                    }
+                    None => {
+                        for _ in STAB_LEG {
+                            opt(None)?;
+                        }
+                    }
+                }
             }
         }
         w.write_record(None::<&[u8]>).map_err(io)
@@ -226,7 +324,15 @@ pub fn read_csv<R: Read>(source: &str, reader: R) -> Result<Vec<Sample>, Error> 
         .has_headers(true)
         .from_reader(reader);
     let header = rdr.headers().map_err(csv_err)?.clone();
-    let names = columns();
+    let mut names = columns();
+    let base = names.len();
+    let stab = stability_columns();
+    // The optional stability group: exactly its columns after the others.
+    let with_stability = header.len() == base + stab.len()
+        && header.iter().skip(base).zip(&stab).all(|(a, b)| a == b);
+    if with_stability {
+        names.extend(stab);
+    }
     let header_err = |message: String| Error::Header {
         file: file.clone(),
         message,
@@ -314,6 +420,67 @@ pub fn read_csv<R: Read>(source: &str, reader: R) -> Result<Vec<Sample>, Error> 
             }
             *leg = leg_from(swing, &v);
         }
+        if with_stability {
+            let opt = |k: usize| -> Result<Option<Real>, Error> {
+                if record[k].is_empty() {
+                    Ok(None)
+                } else {
+                    num(k).map(Some)
+                }
+            };
+            let falls = match &record[base] {
+                "0" => false,
+                "1" => true,
+                other => return Err(bad(base, format!("{other:?} is neither 0 nor 1"))),
+            };
+            let first = base + STAB_HEAD.len();
+            let any_leg = (first..names.len()).any(|k| !record[k].is_empty());
+            let legs = if falls && !any_leg {
+                None
+            } else {
+                let mut legs = [LegStability::default(); 3];
+                for (i, leg) in legs.iter_mut().enumerate() {
+                    let at = first + i * STAB_LEG.len();
+                    let need = |k: usize| -> Result<Real, Error> {
+                        if record[at + k].is_empty() {
+                            Err(bad(
+                                at + k,
+                                "is empty (only a falling sample, falls = 1, leaves its feet empty)"
+                                    .to_string(),
+                            ))
+                        } else {
+                            num(at + k)
+                        }
+                    };
+                    leg.foot = FootStability {
+                        normal: need(0)?,
+                        tangential: need(1)?,
+                        tilt: need(2)?,
+                        twist: need(3)?,
+                        required_holding: need(4)?,
+                        slip_margin: opt(at + 5)?,
+                        tilt_margin: opt(at + 6)?,
+                    };
+                    leg.bearing = [
+                        BearingLoad {
+                            axial: need(7)?,
+                            bending: need(8)?,
+                        },
+                        BearingLoad {
+                            axial: need(9)?,
+                            bending: need(10)?,
+                        },
+                    ];
+                }
+                Some(legs)
+            };
+            s.stability = Some(StabilitySample {
+                falls,
+                safety_factor: opt(base + 1)?,
+                line_moment: opt(base + 2)?,
+                legs,
+            });
+        }
         if let Some(prev) = out.last().map(|p: &Sample| p.t)
             && s.t <= prev
         {
@@ -326,7 +493,7 @@ pub fn read_csv<R: Read>(source: &str, reader: R) -> Result<Vec<Sample>, Error> 
         }
         out.push(s);
     }
-    debug_assert_eq!(WIDTH, names.len());
+    debug_assert_eq!(WIDTH, base);
     check_samples(&file, &out)?;
     Ok(out)
 }

@@ -52,7 +52,7 @@
 mod csv_io;
 mod manifest;
 
-pub use csv_io::{CsvWriter, columns, read_csv, read_csv_file};
+pub use csv_io::{CsvWriter, columns, read_csv, read_csv_file, stability_columns};
 pub use manifest::Settings;
 /// The enums a [`Settings`] holds, for callers that name them.
 pub use tripod_dynamics::{ReactionRule, TorqueModel};
@@ -167,6 +167,66 @@ pub struct Sample {
     pub body: Vec3,
     /// Per leg; index 0 is leg 1.
     pub legs: [LegSample; 3],
+    /// The stability outputs (issue 11), when the run's config has
+    /// contacts (`[surface]` or a `legs[i].contact`); `None` otherwise.
+    pub stability: Option<StabilitySample>,
+}
+
+/// One foot's contact wrench and margins at one sample (`docs/stability.md`
+/// sections 3 and 10; `{W}` axes, `z` out of the surface).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FootStability {
+    /// `f_z`, the surface's push on the foot, N (negative: the foot pulls).
+    pub normal: Real,
+    /// `|f_t|`, the tangential force, N.
+    pub tangential: Real,
+    /// `|m_t|`, the moment about in-surface axes, N m.
+    pub tilt: Real,
+    /// `|m_z|`, the moment about the surface normal, N m.
+    pub twist: Real,
+    /// The smallest holding force that keeps this foot's limits at the
+    /// safety factor, N (0 off the surface).
+    pub required_holding: Real,
+    /// `mu N - |f_t|`, N; `None` without a slip limit or off the surface.
+    pub slip_margin: Option<Real>,
+    /// `rho N - |m_t|`, N m; `None` without a tilt capacity or off the surface.
+    pub tilt_margin: Option<Real>,
+}
+
+/// One joint's bearing load: the out-of-plane part of the wrench through
+/// it (`docs/stability.md` section 11).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BearingLoad {
+    /// Axial force along the joint axis (`+z`, out of the wall), N.
+    pub axial: Real,
+    /// Bending moment `|(M_x, M_y)|`, N m.
+    pub bending: Real,
+}
+
+/// The feet's wrenches and the joints' bearing loads of one leg.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LegStability {
+    /// The foot.
+    pub foot: FootStability,
+    /// Hip (`[0]`) and knee (`[1]`).
+    pub bearing: [BearingLoad; 2],
+}
+
+/// The stability outputs of one sample (issue 11).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StabilitySample {
+    /// Whether no admissible contact wrench exists (the robot falls; the
+    /// samples of `--allow-falls`).
+    pub falls: bool,
+    /// The robot's safety factor `s*` (`max-margin`); `None` when unlimited
+    /// (it holds with no holding force); 0 when no holding force suffices.
+    pub safety_factor: Option<Real>,
+    /// With exactly two feet on the surface, the required wrench's moment
+    /// about the support line (the weight's, with the motion's inertial
+    /// terms), N m.
+    pub line_moment: Option<Real>,
+    /// Per leg; `None` when the robot falls (no admissible wrench to report).
+    pub legs: Option<[LegStability; 3]>,
 }
 
 impl Sample {
@@ -194,6 +254,7 @@ impl Sample {
                     force: tick.torques.feet[i],
                 }
             }),
+            stability: None,
         }
     }
 

@@ -393,3 +393,118 @@ fn a_run_in_memory_needs_two_samples_in_time_order() {
     let r = Run::new(settings(601), m.samples.clone(), "mem").unwrap();
     assert_eq!(r.stats, m.stats);
 }
+
+/// The optional stability group: written after the other columns, read
+/// back bit for bit, falling samples with empty leg fields; a file without
+/// it reads with `stability: None`; a bad flag or an empty required field
+/// is refused with its column.
+mod stability_group {
+    use super::*;
+    use tripod_record::{
+        BearingLoad, FootStability, LegStability, StabilitySample, stability_columns,
+    };
+
+    fn with_stability() -> Vec<Sample> {
+        made()
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let x = k as f64;
+                let leg = |i: usize| LegStability {
+                    foot: FootStability {
+                        normal: -0.1 * x - i as f64,
+                        tangential: 0.3 + x,
+                        tilt: 1e-3 * x,
+                        twist: 0.0,
+                        required_holding: 2.5 + x,
+                        slip_margin: (i != 0).then_some(0.25 - x),
+                        tilt_margin: (i == 2).then_some(1.0 / 3.0),
+                    },
+                    bearing: [
+                        BearingLoad {
+                            axial: -x,
+                            bending: 0.1,
+                        },
+                        BearingLoad {
+                            axial: 1e-9,
+                            bending: x / 7.0,
+                        },
+                    ],
+                };
+                let falls = k % 5 == 3;
+                Sample {
+                    stability: Some(StabilitySample {
+                        falls,
+                        safety_factor: (k % 4 != 0).then_some(1.5 + x),
+                        line_moment: (k % 3 != 0).then_some(-0.07 * x),
+                        legs: (!falls).then(|| std::array::from_fn(leg)),
+                    }),
+                    ..*s
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn round_trips_bit_for_bit() {
+        let samples = with_stability();
+        let mut w = CsvWriter::with_stability(Vec::new()).unwrap();
+        for s in &samples {
+            w.write(s).unwrap();
+        }
+        let text = String::from_utf8(w.finish().unwrap()).unwrap();
+        let header = text.lines().next().unwrap();
+        let mut names = columns();
+        names.extend(stability_columns());
+        assert_eq!(header, names.join(","));
+        assert_eq!(stability_columns().len(), 3 + 3 * 11);
+        let back = read_csv("s.csv", text.as_bytes()).unwrap();
+        assert_eq!(back, samples);
+        // Without the group the samples carry none.
+        let plain = read_csv("p.csv", made().csv.as_bytes()).unwrap();
+        assert!(plain.iter().all(|s| s.stability.is_none()));
+    }
+
+    fn written() -> String {
+        let mut w = CsvWriter::with_stability(Vec::new()).unwrap();
+        for s in &with_stability() {
+            w.write(s).unwrap();
+        }
+        String::from_utf8(w.finish().unwrap()).unwrap()
+    }
+
+    /// Replaces field `col` (0-based) of data row `row` (1-based).
+    fn edit(text: &str, row: usize, col: usize, value: &str) -> String {
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let mut f: Vec<String> = lines[row].split(',').map(String::from).collect();
+        f[col] = value.to_string();
+        lines[row] = f.join(",");
+        lines.join("\n") + "\n"
+    }
+
+    #[test]
+    fn refuses_a_bad_flag_and_an_empty_required_field() {
+        let base = columns().len();
+        let e = read_csv("s.csv", edit(&written(), 2, base, "yes").as_bytes()).unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("column falls") && m.contains("neither 0 nor 1"), "{m}");
+        // Row 2 (k = 1) does not fall: its leg 1 normal force is required.
+        let e = read_csv("s.csv", edit(&written(), 2, base + 3, "").as_bytes()).unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("column leg1_normal_N") && m.contains("is empty"), "{m}");
+        let e = read_csv("s.csv", edit(&written(), 2, base + 1, "NaN").as_bytes()).unwrap_err();
+        assert!(e.to_string().contains("column safety_factor"), "{e}");
+        // A truncated group is an extra-column header error, not a silent drop.
+        let text = written();
+        let cut: Vec<String> = text
+            .lines()
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                f[..f.len() - 1].join(",")
+            })
+            .collect();
+        let e = read_csv("s.csv", (cut.join("\n") + "\n").as_bytes()).unwrap_err();
+        assert!(matches!(e, Error::Header { .. }), "{e}");
+    }
+}
