@@ -45,6 +45,7 @@
 mod cmd;
 mod error;
 mod motors;
+mod onwall;
 pub mod output;
 mod pictures;
 mod report;

@@ -23,6 +23,9 @@ pub struct SimOptions {
     pub rate: Real,
     /// Number of cycles.
     pub cycles: usize,
+    /// With contacts configured: keep simulating where the robot falls
+    /// (marking the samples) instead of ending with exit 4.
+    pub allow_falls: bool,
 }
 
 /// What a run found.
@@ -52,6 +55,10 @@ pub struct Summary {
     pub slide_paper: [Real; 3],
     /// Wall time of the run, s.
     pub seconds: Real,
+    /// The stability outputs over the run, with contacts configured.
+    pub stability: Option<crate::onwall::RunStability>,
+    /// Warnings about the run's model (also printed on stderr).
+    pub warnings: Vec<String>,
 }
 
 /// The fields every run's JSON document opens with (`tripod.simulate.v1`,
@@ -110,6 +117,12 @@ pub struct SimulateJson<'a> {
     pub slide_m: Vec<SlideJson>,
     /// Wall time of the run, s.
     pub run_time_s: Real,
+    /// With contacts configured: the stability outputs' worst instants.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stability: Option<&'a crate::onwall::RunStability>,
+    /// Warnings about the run's model (absent when there is none).
+    #[serde(skip_serializing_if = "<[String]>::is_empty")]
+    pub warnings: &'a [String],
 }
 
 /// A value in swing and in support.
@@ -200,6 +213,8 @@ impl Summary {
                 })
                 .collect(),
             run_time_s: self.seconds,
+            stability: self.stability.as_ref(),
+            warnings: &self.warnings,
         }
     }
 
@@ -278,9 +293,26 @@ impl Summary {
                 );
             }
         }
+        if let Some(st) = &self.stability {
+            s.push_str(&crate::onwall::render(st));
+        }
         let _ = writeln!(s, "run time: {:.3} s", self.seconds);
         s
     }
+}
+
+/// The warnings about a config's model, for simulate, check and report
+/// (issue 11): the paper gait's support feet slide, and the foot reactions
+/// are static forces on them.
+pub(crate) fn warnings(cfg: &RobotConfig) -> Vec<String> {
+    let mut w = Vec::new();
+    if cfg.gait.mode == GaitMode::Paper && cfg.dynamics.reactions != tripod_dynamics::ReactionRule::None {
+        w.push(format!(
+            "gait mode paper with {} foot reactions: the support feet slide (docs/gait.md) but the reactions are those of feet at rest; a friction force cannot do positive work on a sliding foot (docs/stability.md section 12)",
+            cfg.dynamics.reactions.name()
+        ));
+    }
+    w
 }
 
 pub(crate) fn gait_err(cfg: &RobotConfig) -> impl Fn(tripod_gait::Error) -> AppError + '_ {
@@ -470,7 +502,12 @@ pub(crate) fn simulate_recorded(
         path: path.clone().unwrap_or_default(),
         cause,
     };
+    let onwall = crate::onwall::OnWall::new(cfg.stability, ctrl.dynamics());
+    let mut run_stab = cfg.stability.as_ref().map(crate::onwall::RunStability::new);
     let mut csv = match file.as_mut() {
+        Some(f) if onwall.is_some() => {
+            Some(tripod_record::CsvWriter::with_stability(f.writer()).map_err(csv_err)?)
+        }
         Some(f) => Some(tripod_record::CsvWriter::new(f.writer()).map_err(csv_err)?),
         None => None,
     };
@@ -509,8 +546,32 @@ pub(crate) fn simulate_recorded(
                 *sl = Real::max(*sl, slide_of(&paper, &sp, i).map_err(gait_err(cfg))?);
             }
         }
+        let mut stability = None;
+        if let (Some(ow), Some(rs)) = (&onwall, run_stab.as_mut()) {
+            let started = Instant::now();
+            let stab_err = |line: String| AppError::Stability {
+                config: cfg.source.clone(),
+                line,
+            };
+            let (st, fall) = ow
+                .sample(&tick)
+                .map_err(|e| stab_err(format!("t = {t:.3} s: {e}")))?;
+            if let Some(f) = fall {
+                let line = format!("t = {t:.3} s, stage {}: {f}", tick.gait.stage.min(2) + 1);
+                if !opts.allow_falls {
+                    return Err(stab_err(line));
+                }
+                rs.first_fall.get_or_insert(line);
+            }
+            let support =
+                std::array::from_fn(|i| tick.gait.legs[i].phase == Phase::Support);
+            rs.add(t, support, &st);
+            rs.solve_time_s += started.elapsed().as_secs_f64();
+            stability = Some(st);
+        }
         if csv.is_some() || keep {
-            let sample = tripod_record::Sample::from_tick(&tick, slides);
+            let mut sample = tripod_record::Sample::from_tick(&tick, slides);
+            sample.stability = stability;
             if let Some(w) = csv.as_mut() {
                 w.write(&sample).map_err(csv_err)?;
             }
@@ -556,7 +617,12 @@ pub(crate) fn simulate_recorded(
     } else {
         None
     };
+    if let (Some(rs), Some(st)) = (run_stab.as_mut(), cfg.stability.as_ref()) {
+        rs.finish(st);
+    }
     let summary = Summary {
+        stability: run_stab,
+        warnings: warnings(cfg),
         robot: cfg.name.clone(),
         source: cfg.source.clone(),
         mode: cfg.gait.mode.name(),

@@ -185,6 +185,8 @@ impl Job<'_> {
             out: None,
             rate: self.rate,
             cycles: self.cycles,
+            // A fall is a result of the combination, not an error.
+            allow_falls: true,
         };
         simulate(&cfg, &opts)
             .map(|s| s.stats)
@@ -389,6 +391,7 @@ pub(crate) fn sweep(
             out: None,
             rate,
             cycles,
+            allow_falls: true,
         };
         simulate(&cfg, &opts)
             .map(|s| s.stats)

@@ -31,6 +31,7 @@ pub(crate) fn run(args: ReportArgs) -> Result<String, AppError> {
         out: None,
         rate: args.run.rate,
         cycles: args.run.cycles,
+        allow_falls: args.allow_falls,
     };
     let summary = simulate(&cfg, &opts)?;
     let stability = super::stability::analyse(&cfg, args.allow_falls)?;
@@ -50,6 +51,12 @@ pub(crate) fn run(args: ReportArgs) -> Result<String, AppError> {
             let mut text = crate::report::render(&summary);
             if let Some(s) = &stability {
                 text.push_str(&super::stability::render_report(s));
+            }
+            if let Some(s) = &summary.stability {
+                text.push_str(&crate::onwall::render(s));
+            }
+            for w in &summary.warnings {
+                eprintln!("warning: {}", crate::output::escape(w));
             }
             if let Some((m, violation)) = &motors {
                 text.push_str(&crate::motors::render(m));
@@ -78,10 +85,19 @@ pub(crate) fn run(args: ReportArgs) -> Result<String, AppError> {
                 }))?,
             };
             if let Some(s) = &stability {
-                let s = to_value(serde_json::to_value(s))?;
+                let mut s = to_value(serde_json::to_value(s))?;
+                // The worst instants over the report's run, every sample.
+                if let (Some(run), Some(o)) = (&summary.stability, s.as_object_mut()) {
+                    o.insert("run".into(), to_value(serde_json::to_value(run))?);
+                }
                 if let Some(o) = v.as_object_mut() {
                     o.insert("stability".into(), s);
                 }
+            }
+            if !summary.warnings.is_empty()
+                && let Some(o) = v.as_object_mut()
+            {
+                o.insert("warnings".into(), summary.warnings.clone().into());
             }
             json(&v)
         }

@@ -25,6 +25,10 @@ pub struct SimulateArgs {
     /// Format of the summary on stdout (the CSV is the same either way).
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
+    /// With contacts configured: keep simulating where the robot falls and
+    /// mark those samples (CSV column `falls`) instead of ending with exit 4.
+    #[arg(long)]
+    pub allow_falls: bool,
 }
 
 /// The files of a run folder (`tripod simulate --out DIR`): the CSV, the
@@ -44,6 +48,7 @@ pub(crate) fn run(args: SimulateArgs) -> Result<String, AppError> {
         no_plots,
         run,
         format,
+        allow_falls,
     } = args;
     let mut cfg = load(config)?;
     run.overrides.apply(&mut cfg);
@@ -55,6 +60,7 @@ pub(crate) fn run(args: SimulateArgs) -> Result<String, AppError> {
         out: Some(folder.staging().to_path_buf()),
         rate: run.rate,
         cycles: run.cycles,
+        allow_falls,
     };
     let (mut summary, pictures) = (|| {
         let (summary, run) = crate::simulate::simulate_recorded(&cfg, &opts, !no_plots)?;
@@ -70,6 +76,9 @@ pub(crate) fn run(args: SimulateArgs) -> Result<String, AppError> {
     })()
     .map_err(|e| folder.unstage(e))?;
     let installed = folder.commit()?;
+    for w in &summary.warnings {
+        eprintln!("warning: {}", crate::output::escape(w));
+    }
     summary.csv = Some(out.join("simulation.csv"));
     let pictures = match pictures {
         Pictures::Written(files) => Pictures::Written(in_folder(&out, &files)),
