@@ -10,7 +10,12 @@
 //! - `cycle`: one whole 6 s cycle at 1 kHz (6001 ticks) into a preallocated buffer;
 //! - `closed-form vs rnea`: the same leg's torques by the closed form and by
 //!   the generic recursive Newton-Euler pass;
-//! - `floor`: the transcendental calls one tick cannot avoid, timed alone.
+//! - `floor`: the transcendental calls one tick cannot avoid, timed alone;
+//! - `tick + contact`: the tick of the cups config
+//!   (`configs/hazra-hui-cups.toml`) followed by its contact problem
+//!   (`tripod_config::Stability::problem`) and the contact solve under
+//!   `min-norm` (what `tripod simulate` does at every sample), and the same
+//!   with the safety factor (`max-margin`) as well.
 //!
 //! Inputs are seeded: a fixed list of times spread over the cycle, visited in
 //! turn, so that every branch of the gait is exercised.
@@ -242,6 +247,53 @@ fn bench_floor(c: &mut Criterion) {
     grp.finish();
 }
 
+fn bench_contact(c: &mut Criterion) {
+    let cfg = tripod_config::parse(
+        "configs/hazra-hui-cups.toml",
+        include_str!("../configs/hazra-hui-cups.toml"),
+    )
+    .expect("cups config");
+    let st = cfg.stability.expect("the cups config has contacts");
+    let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
+    let mass = ctrl.dynamics().total_mass();
+    let ts = times(6.0);
+    let mut data = TickData::new();
+    let mut out = Tick::default();
+    let problem = |out: &Tick| {
+        let s = &out.gait;
+        let req = out.torques.required;
+        st.problem(
+            Vec3::new(s.body.x, s.body.y, s.body.z),
+            [req.force.x, req.force.y],
+            req.moment,
+            mass,
+            std::array::from_fn(|i| [s.legs[i].foot_world.x, s.legs[i].foot_world.y]),
+            std::array::from_fn(|i| s.legs[i].phase == tripod_gait::Phase::Support),
+        )
+    };
+    let mut grp = c.benchmark_group("tick + contact");
+    let mut k = 0;
+    grp.bench_function("cups: tick + contact solve (min-norm)", |b| {
+        b.iter(|| {
+            k = (k + 1) % ts.len();
+            tick(&ctrl, &mut data, black_box(ts[k]), &mut out).unwrap();
+            black_box(
+                tripod_contact::solve(&problem(&out), tripod_contact::Objective::MinNorm).unwrap(),
+            )
+        })
+    });
+    grp.bench_function("cups: tick + contact solve + safety factor", |b| {
+        b.iter(|| {
+            k = (k + 1) % ts.len();
+            tick(&ctrl, &mut data, black_box(ts[k]), &mut out).unwrap();
+            let p = problem(&out);
+            black_box(tripod_contact::solve(&p, tripod_contact::Objective::MinNorm).unwrap());
+            black_box(tripod_contact::safety_factor(&p).unwrap())
+        })
+    });
+    grp.finish();
+}
+
 criterion_group!(
     benches,
     bench_leg,
@@ -249,6 +301,7 @@ criterion_group!(
     bench_tick,
     bench_cycle,
     bench_rnea,
-    bench_floor
+    bench_floor,
+    bench_contact
 );
 criterion_main!(benches);

@@ -145,3 +145,242 @@ fn configs_without_contacts_have_no_stability_output() {
     let o = tripod(&dir, &["check"]);
     assert!(!stdout(&o).contains("stability"));
 }
+
+/// The first data row (0-based) with exactly two support feet, from the
+/// phase columns of a run's CSV (the gait alone, not the stability code).
+fn first_two_foot_row(header: &[String], rows: &[csv::StringRecord]) -> usize {
+    let phase: Vec<usize> = (1..=3)
+        .map(|l| super::col(header, &format!("leg{l}_phase")))
+        .collect();
+    rows.iter()
+        .position(|r| phase.iter().filter(|&&c| &r[c] == "support").count() == 2)
+        .expect("a sample with two support feet")
+}
+
+#[test]
+fn simulate_point_feet_tip_at_the_first_two_foot_sample() {
+    let dir = tempdir("stab-sim-point");
+    // The instant, from a run that holds (bonded pads), by its phases.
+    let pad = "model = \"pad\"\nholding_force = 1000.0\nmu = 5.0\nmoment_capacity = 100.0";
+    let bonded = variant(&dir, "bonded.toml", pad, "gravity = [0.0, -9.81, 0.0]");
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            bonded.to_str().unwrap(),
+            "--no-plots",
+            "--rate",
+            "100",
+            "-o",
+            "bonded",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (h, rows) = super::read_csv(&dir.join("bonded/simulation.csv"));
+    let k = first_two_foot_row(&h, &rows);
+    let t0: f64 = rows[k][super::col(&h, "t_s")].parse().unwrap();
+    let falls = super::col(&h, "falls");
+    assert!(rows.iter().all(|r| &r[falls] == "0"));
+
+    let p = variant(
+        &dir,
+        "point.toml",
+        "model = \"point\"\nmu = 0.5",
+        "gravity = [0.0, -9.81, 0.0]",
+    );
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            p.to_str().unwrap(),
+            "--no-plots",
+            "--rate",
+            "100",
+            "-o",
+            "point",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains(&format!(
+            "t = {t0:.3} s, stage 1: falls by tip about the support line"
+        )),
+        "{err}"
+    );
+    // Nothing half-written.
+    assert!(!dir.join("point/simulation.csv").exists());
+
+    // --allow-falls: every two-point-foot sample is marked, its feet empty.
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            p.to_str().unwrap(),
+            "--no-plots",
+            "--rate",
+            "100",
+            "-o",
+            "point",
+            "--allow-falls",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v = json(&o);
+    let (h, rows) = super::read_csv(&dir.join("point/simulation.csv"));
+    let (falls, normal) = (super::col(&h, "falls"), super::col(&h, "leg1_normal_N"));
+    let phase: Vec<usize> = (1..=3)
+        .map(|l| super::col(&h, &format!("leg{l}_phase")))
+        .collect();
+    let mut marked = 0;
+    for r in &rows {
+        let two = phase.iter().filter(|&&c| &r[c] == "support").count() == 2;
+        assert_eq!(&r[falls] == "1", two);
+        if two {
+            marked += 1;
+            assert_eq!(&r[normal], "");
+        }
+    }
+    assert_eq!(num(&v["stability"]["falling_samples"]), marked as f64);
+    assert!(
+        v["stability"]["first_fall"]
+            .as_str()
+            .unwrap()
+            .starts_with(&format!("t = {t0:.3} s"))
+    );
+    // The checking reader takes the file back (`tripod plot` loads the run).
+    let o = tripod(&dir, &["plot", "point"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn default_config_csv_has_no_stability_columns() {
+    let dir = tempdir("stab-sim-default");
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            "--no-plots",
+            "--rate",
+            "50",
+            "-o",
+            "r",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (h, _) = super::read_csv(&dir.join("r/simulation.csv"));
+    assert!(!h.iter().any(|c| c == "falls" || c.ends_with("_normal_N")));
+    let v = json(&o);
+    assert!(v.get("stability").is_none() && v.get("warnings").is_none());
+}
+
+/// On a floor (gravity into the surface) with resting feet the robot stands
+/// exactly when its centre of mass projects inside the support region:
+/// two resting point feet (a segment: the CG is never on it) tip at every
+/// sample, the moment about the line `W d` with `d` the CG's distance from
+/// it; feet that are discs of radius `r` (suction cups with a holding force
+/// of 1 uN, 1e-6 of the weight) stand exactly where `d < r`.
+#[test]
+fn floor_stands_exactly_when_the_cg_projects_inside_the_support() {
+    let dir = tempdir("stab-floor");
+    let floor = "gravity = [0.0, 0.0, -9.81]";
+    let p = variant(
+        &dir,
+        "point.toml",
+        "model = \"point\"\nholding_force = 0.0\nmu = 0.5",
+        floor,
+    );
+    let run = |cfg: &Path, out: &str| {
+        let o = tripod(
+            &dir,
+            &[
+                "simulate",
+                cfg.to_str().unwrap(),
+                "--no-plots",
+                "--rate",
+                "100",
+                "-o",
+                out,
+                "--allow-falls",
+            ],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        super::read_csv(&dir.join(out).join("simulation.csv"))
+    };
+    // The CG's distance from the support line of each row.
+    let distance = |h: &[String], r: &csv::StringRecord| {
+        let f = |name: &str| -> f64 { r[super::col(h, name)].parse().unwrap() };
+        let sup: Vec<usize> = (1..=3)
+            .filter(|l| &r[super::col(h, &format!("leg{l}_phase"))] == "support")
+            .collect();
+        assert_eq!(sup.len(), 2);
+        let (a, b) = (sup[0], sup[1]);
+        let (ax, ay) = (
+            f(&format!("leg{a}_foot_x_m")),
+            f(&format!("leg{a}_foot_y_m")),
+        );
+        let (ux, uy) = (
+            f(&format!("leg{b}_foot_x_m")) - ax,
+            f(&format!("leg{b}_foot_y_m")) - ay,
+        );
+        let (cx, cy) = (f("body_x_m") - ax, f("body_y_m") - ay);
+        (cx * uy - cy * ux).abs() / ux.hypot(uy)
+    };
+    let (h, rows) = run(&p, "point");
+    let falls = super::col(&h, "falls");
+    assert!(rows.iter().all(|r| &r[falls] == "1"));
+    // The one line of the first sample: moment required W d (the motion's
+    // accelerations at the CG's height add well under 1 %).
+    let o = tripod(&dir, &["check", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let err = stderr(&o);
+    let m: f64 = err
+        .split("moment required ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("{err}"));
+    let w = 0.142 * 9.81;
+    let d0 = distance(&h, &rows[0]);
+    assert!(
+        (m - w * d0).abs() < 0.01 * w * d0,
+        "{m} vs W d = {}",
+        w * d0
+    );
+
+    let r = 0.055;
+    let cup = format!("model = \"suction-cup\"\nradius = {r}\nholding_force = 1e-6\nmu = 0.5");
+    let p = variant(&dir, "discs.toml", &cup, floor);
+    let (h, rows) = run(&p, "discs");
+    let falls = super::col(&h, "falls");
+    let (mut stand, mut fall) = (0, 0);
+    for row in &rows {
+        let d = distance(&h, row);
+        if d < r * 0.99 {
+            assert_eq!(&row[falls], "0", "d = {d}");
+            stand += 1;
+        } else if d > r * 1.01 {
+            assert_eq!(&row[falls], "1", "d = {d}");
+            fall += 1;
+        }
+    }
+    assert!(stand > 100 && fall > 100, "{stand} {fall}");
+}
+
+#[test]
+fn allow_falls_takes_no_value() {
+    let dir = tempdir("stab-hostile");
+    for args in [
+        &["simulate", "--allow-falls=yes"][..],
+        &["simulate", "--allow-falls", "--allow-falls", "--no-plots"][..],
+    ] {
+        let o = tripod(&dir, args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"));
+    }
+}

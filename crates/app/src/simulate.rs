@@ -306,7 +306,9 @@ impl Summary {
 /// are static forces on them.
 pub(crate) fn warnings(cfg: &RobotConfig) -> Vec<String> {
     let mut w = Vec::new();
-    if cfg.gait.mode == GaitMode::Paper && cfg.dynamics.reactions != tripod_dynamics::ReactionRule::None {
+    if cfg.gait.mode == GaitMode::Paper
+        && cfg.dynamics.reactions != tripod_dynamics::ReactionRule::None
+    {
         w.push(format!(
             "gait mode paper with {} foot reactions: the support feet slide (docs/gait.md) but the reactions are those of feet at rest; a friction force cannot do positive work on a sliding foot (docs/stability.md section 12)",
             cfg.dynamics.reactions.name()
@@ -563,8 +565,7 @@ pub(crate) fn simulate_recorded(
                 }
                 rs.first_fall.get_or_insert(line);
             }
-            let support =
-                std::array::from_fn(|i| tick.gait.legs[i].phase == Phase::Support);
+            let support = std::array::from_fn(|i| tick.gait.legs[i].phase == Phase::Support);
             rs.add(t, support, &st);
             rs.solve_time_s += started.elapsed().as_secs_f64();
             stability = Some(st);

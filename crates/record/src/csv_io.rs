@@ -245,7 +245,8 @@ impl<W: Write> CsvWriter<W> {
         }
         if self.stability {
             let st = s.stability.unwrap_or_default();
-            w.write_field(if st.falls { "1" } else { "0" }).map_err(io)?;
+            w.write_field(if st.falls { "1" } else { "0" })
+                .map_err(io)?;
             let mut opt = |v: Option<Real>| match v {
                 Some(v) => w.write_field(buf.format(v + 0.0)).map_err(io),
                 None => w.write_field("").map_err(io),

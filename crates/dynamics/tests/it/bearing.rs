@@ -96,9 +96,17 @@ fn hand_case_stretched_leg_on_a_floor() {
     // x) with the foot at (l2, 0, -h). r x (0, 0, m2 g) = (0, -x m2 g, 0);
     // -(d x (0, 0, f_z)) = (0, x_f f_z, 0).
     assert_relative_eq!(w[1].axial(), m2 * g - fz, epsilon = 1e-15);
-    assert_relative_eq!(w[1].moment.y, -(l2 / 2.0) * m2 * g + l2 * fz, epsilon = 1e-15);
+    assert_relative_eq!(
+        w[1].moment.y,
+        -(l2 / 2.0) * m2 * g + l2 * fz,
+        epsilon = 1e-15
+    );
     assert_relative_eq!(w[1].moment.x, 0.0, epsilon = 1e-15);
-    assert_relative_eq!(w[1].bending(), (l2 * fz - (l2 / 2.0) * m2 * g).abs(), epsilon = 1e-15);
+    assert_relative_eq!(
+        w[1].bending(),
+        (l2 * fz - (l2 / 2.0) * m2 * g).abs(),
+        epsilon = 1e-15
+    );
     // Hip: both links, the foot at l1 + l2.
     assert_relative_eq!(w[0].axial(), (m1 + m2) * g - fz, epsilon = 1e-15);
     let my = -(l1 / 2.0) * m1 * g - (l1 + l2 / 2.0) * m2 * g + (l1 + l2) * fz;

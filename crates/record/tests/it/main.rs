@@ -488,11 +488,17 @@ mod stability_group {
         let base = columns().len();
         let e = read_csv("s.csv", edit(&written(), 2, base, "yes").as_bytes()).unwrap_err();
         let m = e.to_string();
-        assert!(m.contains("column falls") && m.contains("neither 0 nor 1"), "{m}");
+        assert!(
+            m.contains("column falls") && m.contains("neither 0 nor 1"),
+            "{m}"
+        );
         // Row 2 (k = 1) does not fall: its leg 1 normal force is required.
         let e = read_csv("s.csv", edit(&written(), 2, base + 3, "").as_bytes()).unwrap_err();
         let m = e.to_string();
-        assert!(m.contains("column leg1_normal_N") && m.contains("is empty"), "{m}");
+        assert!(
+            m.contains("column leg1_normal_N") && m.contains("is empty"),
+            "{m}"
+        );
         let e = read_csv("s.csv", edit(&written(), 2, base + 1, "NaN").as_bytes()).unwrap_err();
         assert!(e.to_string().contains("column safety_factor"), "{e}");
         // A truncated group is an extra-column header error, not a silent drop.
