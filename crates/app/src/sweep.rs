@@ -33,7 +33,9 @@ const SET: &str = "--set";
 #[derive(Debug, Clone)]
 struct Axis {
     key: String,
-    path: KeyPath,
+    /// The keys it sets: one, or `legs[1]`, `legs[2]`, `legs[3]` for a
+    /// key written with `legs[*]` (the three set to the same value).
+    paths: Vec<KeyPath>,
     values: Vec<Real>,
 }
 
@@ -63,7 +65,17 @@ fn parse_axis(spec: &str) -> Result<Axis, AppError> {
         ))
     })?;
     let key = key.trim();
-    let path = KeyPath::parse(key).map_err(|m| arg_err(format!("`{spec}`: {m}")))?;
+    let keys: Vec<String> = if key.contains("[*]") {
+        (1..=3)
+            .map(|l| key.replacen("[*]", &format!("[{l}]"), 1))
+            .collect()
+    } else {
+        vec![key.to_string()]
+    };
+    let paths = keys
+        .iter()
+        .map(|k| KeyPath::parse(k).map_err(|m| arg_err(format!("`{spec}`: {m}"))))
+        .collect::<Result<Vec<_>, _>>()?;
     let bad = |m: String| arg_err(format!("`{spec}`: {m}"));
     let values = if values.contains(':') {
         let parts: Vec<&str> = values.split(':').collect();
@@ -113,7 +125,7 @@ fn parse_axis(spec: &str) -> Result<Axis, AppError> {
     };
     Ok(Axis {
         key: key.to_string(),
-        path,
+        paths,
         values,
     })
 }
@@ -168,8 +180,8 @@ impl Job<'_> {
         let edits: Vec<(&KeyPath, Real)> = self
             .axes
             .iter()
-            .map(|a| &a.path)
             .zip(values.iter().copied())
+            .flat_map(|(a, v)| a.paths.iter().map(move |p| (p, v)))
             .collect();
         let mut cfg = self
             .base
@@ -179,7 +191,7 @@ impl Job<'_> {
         Ok(cfg)
     }
 
-    fn evaluate(&self, c: usize) -> Result<Stats, String> {
+    fn evaluate(&self, c: usize) -> Result<Outcome, String> {
         let cfg = self.config(&self.values(c))?;
         let opts = SimOptions {
             out: None,
@@ -189,8 +201,39 @@ impl Job<'_> {
             allow_falls: true,
         };
         simulate(&cfg, &opts)
-            .map(|s| s.stats)
+            .map(|s| (s.stats, s.stability))
             .map_err(|e| sim_reason(&e))
+    }
+}
+
+/// A feasible combination's statistics and, with contacts, its stability.
+type Outcome = (Stats, Option<crate::onwall::RunStability>);
+
+/// The stability columns of the table, after the others, when the base
+/// config has contacts (issue 11).
+fn stability_header() -> Vec<String> {
+    let mut h = vec![
+        "min_safety_factor".to_string(),
+        "falling_samples".to_string(),
+    ];
+    for l in 1..=3 {
+        h.push(format!("leg{l}_smallest_holding_N"));
+    }
+    h
+}
+
+fn stability_cells(outcome: &Result<Outcome, String>) -> Vec<String> {
+    let opt = |v: Option<Real>| v.map_or(String::new(), |v| format!("{v:.9e}"));
+    match outcome {
+        Ok((_, Some(st))) => {
+            let mut r = vec![
+                opt(st.min_safety_factor.map(|a| a.value)),
+                st.falling_samples.to_string(),
+            ];
+            r.extend(st.smallest_holding_n.iter().map(|v| opt(*v)));
+            r
+        }
+        _ => vec![String::new(); 5],
     }
 }
 
@@ -266,7 +309,10 @@ pub(crate) fn sweep(
         .map(|s| parse_axis(s))
         .collect::<Result<Vec<_>, _>>()?;
     for (k, a) in axes.iter().enumerate() {
-        if axes[..k].iter().any(|b| b.path == a.path) {
+        if axes[..k]
+            .iter()
+            .any(|b| b.paths.iter().any(|p| a.paths.contains(p)))
+        {
             return Err(arg_err(format!("`{}` is set twice", a.key)));
         }
     }
@@ -285,7 +331,8 @@ pub(crate) fn sweep(
     // hold a number the config accepts: set alone to its first value, the
     // document must still parse (a range error is fine: that is a row).
     for a in &axes {
-        match base.with_numbers(&[(&a.path, a.values[0])]) {
+        let first: Vec<(&KeyPath, Real)> = a.paths.iter().map(|p| (p, a.values[0])).collect();
+        match base.with_numbers(&first) {
             Err(EditError::Key { message, .. }) => {
                 return Err(arg_err(format!("`{}`: {message}", a.key)));
             }
@@ -304,7 +351,7 @@ pub(crate) fn sweep(
     let cycle_key = KeyPath::parse("gait.cycle_time").ok();
     let cycle_axis = axes
         .iter()
-        .position(|a| Some(&a.path) == cycle_key.as_ref());
+        .position(|a| cycle_key.as_ref().is_some_and(|k| a.paths.contains(k)));
     let samples: Real = (0..combos)
         .map(|c| {
             let t = match cycle_axis {
@@ -351,7 +398,7 @@ pub(crate) fn sweep(
     {
         bar.set_style(style);
     }
-    let outcomes: Vec<Result<Stats, String>> = (0..combos)
+    let full: Vec<Result<Outcome, String>> = (0..combos)
         .into_par_iter()
         .map(|c| {
             // After SIGINT/SIGTERM the remaining combinations are skipped.
@@ -367,15 +414,28 @@ pub(crate) fn sweep(
     if let Some(signal) = crate::output::signalled() {
         return Err(AppError::Interrupted { signal });
     }
+    let outcomes: Vec<Result<Stats, String>> = full
+        .iter()
+        .map(|o| o.as_ref().map(|x| x.0.clone()).map_err(Clone::clone))
+        .collect();
+    let with_stability = base_cfg.stability.is_some();
 
     let csv_err = |e: csv::Error| AppError::Output {
         path: out.to_path_buf(),
         cause: std::io::Error::other(e.to_string()),
     };
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header(&axes)).map_err(csv_err)?;
+    let mut head = header(&axes);
+    if with_stability {
+        head.extend(stability_header());
+    }
+    w.write_record(head).map_err(csv_err)?;
     for (c, o) in outcomes.iter().enumerate() {
-        w.write_record(row(&job.values(c), o)).map_err(csv_err)?;
+        let mut r = row(&job.values(c), o);
+        if with_stability {
+            r.extend(stability_cells(&full[c]));
+        }
+        w.write_record(r).map_err(csv_err)?;
     }
     let bytes = w.into_inner().map_err(|e| AppError::Output {
         path: out.to_path_buf(),
@@ -397,13 +457,41 @@ pub(crate) fn sweep(
             .map(|s| s.stats)
             .map_err(|e| sim_reason(&e))
     };
-    let text = summary(&job, &outcomes, &base, out, started.elapsed().as_secs_f64());
+    let mut text = summary(&job, &outcomes, &base, out, started.elapsed().as_secs_f64());
+    if with_stability {
+        text.push_str(&holds_line(&job, &full));
+    }
     if out.as_os_str() == "-" {
         // The CSV took stdout: the summary goes to stderr.
         let _ = std::io::Write::write_all(&mut std::io::stderr(), text.as_bytes());
         return Ok(String::new());
     }
     Ok(text)
+}
+
+/// With contacts: how many feasible combinations stay on the wall (no
+/// falling sample), and the first in the grid's order.
+fn holds_line(job: &Job<'_>, full: &[Result<Outcome, String>]) -> String {
+    let holds: Vec<usize> = (0..full.len())
+        .filter(|&c| matches!(&full[c], Ok((_, Some(st))) if st.falling_samples == 0))
+        .collect();
+    let first = match holds.first() {
+        Some(&c) => {
+            let v: Vec<String> = job
+                .axes
+                .iter()
+                .zip(job.values(c))
+                .map(|(a, v)| format!("{} = {}", a.key, num(v)))
+                .collect();
+            format!("; the first in the grid: {}", v.join(", "))
+        }
+        None => String::new(),
+    };
+    format!(
+        "stays on the wall (no falling sample) in {} of {} combinations{first}\n",
+        holds.len(),
+        full.len()
+    )
 }
 
 fn summary(
