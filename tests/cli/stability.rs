@@ -101,7 +101,8 @@ fn ten_mm_cups_hold_and_match_the_hand_case() {
     let smallest = num(&s["smallest_holding_n"][0]);
     assert!((smallest - hand).abs() / hand < 1e-3, "{smallest}");
     // Text: one line per stage.
-    let o = tripod(&dir, &["report", c.to_str().unwrap()]);
+    // (At 100 Hz: the report's run solves the contact problem at every sample.)
+    let o = tripod(&dir, &["report", c.to_str().unwrap(), "--rate", "100"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
@@ -383,4 +384,139 @@ fn allow_falls_takes_no_value() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert!(!stderr(&o).contains("panicked"));
     }
+}
+
+/// `legs[*]` sweeps the three cups alike and the table carries the
+/// stability results: at 60 kPa a 6.0 mm cup falls, a 7.0 mm one holds
+/// (the hand case `r^3 >= S W h / (2 dp pi)` gives 6.52 mm).
+#[test]
+fn sweep_carries_the_stability_results() {
+    let dir = tempdir("stab-sweep");
+    let cfg =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-cups-vacuum.toml");
+    let o = tripod(
+        &dir,
+        &[
+            "sweep",
+            cfg.to_str().unwrap(),
+            "--rate",
+            "20",
+            "--set",
+            "legs[*].contact.radius=0.006,0.007",
+            "-o",
+            "s.csv",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("stays on the wall (no falling sample) in 1 of 2 combinations; the first in the grid: legs[*].contact.radius = 0.007"),
+        "{}",
+        stdout(&o)
+    );
+    let (h, rows) = super::read_csv(&dir.join("s.csv"));
+    let (f, s, hold) = (
+        super::col(&h, "falling_samples"),
+        super::col(&h, "min_safety_factor"),
+        super::col(&h, "leg1_smallest_holding_N"),
+    );
+    assert_ne!(&rows[0][f], "0");
+    assert_eq!(&rows[1][f], "0");
+    let s0: f64 = rows[0][s].parse().unwrap();
+    let s1: f64 = rows[1][s].parse().unwrap();
+    assert!(s0 < 1.5 && s1 > 1.5, "{s0} {s1}");
+    // The smallest holding force at 7 mm is below what the cup holds.
+    let held = 60000.0 * std::f64::consts::PI * 0.007f64.powi(2);
+    let need: f64 = rows[1][hold].parse().unwrap();
+    assert!(need < held && need > 0.5 * held, "{need} {held}");
+    // A swept key that is not in the config names it.
+    let o = tripod(
+        &dir,
+        &[
+            "sweep",
+            cfg.to_str().unwrap(),
+            "--set",
+            "legs[*].contact.radiu=0.01",
+            "-o",
+            "t.csv",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("legs[*].contact.radiu"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// The paper gait with foot reactions warns (stderr and JSON), once.
+#[test]
+fn paper_mode_with_reactions_warns() {
+    let dir = tempdir("stab-paper-warn");
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            "--mode",
+            "paper",
+            "--no-plots",
+            "--rate",
+            "10",
+            "-o",
+            "r",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(
+        err.matches("warning: gait mode paper with").count(),
+        1,
+        "{err}"
+    );
+    let v = json(&o);
+    assert!(
+        v["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("cannot do positive work")
+    );
+    // check: a config in paper mode with reactions (the paper reading's
+    // file with its reactions switched back on).
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-paper-reading.toml"),
+    )
+    .unwrap();
+    let p = dir.join("paper.toml");
+    std::fs::write(
+        &p,
+        text.replace("foot_reactions = \"none\"", "foot_reactions = \"min-norm\""),
+    )
+    .unwrap();
+    let o = tripod(&dir, &["check", p.to_str().unwrap(), "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        json(&o)["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("gait mode paper")
+    );
+    assert!(stderr(&o).contains("warning: gait mode paper"));
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            "--mode",
+            "paper",
+            "--reactions",
+            "none",
+            "--no-plots",
+            "--rate",
+            "10",
+            "-o",
+            "n",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("warning"));
 }

@@ -54,6 +54,10 @@ pub struct CheckJson<'a> {
     /// The motor check (only when the config has `[motors]`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub motors: Option<crate::motors::MotorsJson>,
+    /// Warnings about the config's model (absent when there is none; also
+    /// on stderr).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// The trunk in `tripod.check.v1`.
@@ -276,7 +280,11 @@ pub(crate) fn run(args: CheckArgs) -> Result<String, AppError> {
         },
         stability,
         motors,
+        warnings: crate::simulate::warnings(cfg),
     };
+    for w in &report.warnings {
+        eprintln!("warning: {}", crate::output::escape(w));
+    }
     match format {
         Format::Json => json(&report),
         Format::Text => Ok(render_check_with_stability(&report)),
