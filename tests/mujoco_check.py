@@ -20,8 +20,13 @@ Runs `tripod export mjcf` and `tripod export controls` (1 kHz) and checks:
    MuJoCo's soft contacts on (the feet's spheres on the wall).
    Also: MuJoCo's own URDF import of `tripod export urdf` gives the MJCF's
    gravity torques at 50 random poses.
-3. (not yet) holding force at 1.5x / 0.7x tripod's requirement: needs the
-   adhesion analysis, which tripod does not have yet.
+3. holding force at 1.5x / 0.7x tripod's requirement (issue 14, check 3):
+   the cups config's feet replaced by tripod's model of MuJoCo's foot (a pad
+   with mu 1, the sphere's rolling coefficient as its tilt arm, no twist,
+   safety factor 1), tripod's smallest holding force over the cycle taken
+   from `tripod check`, then MuJoCo run with the welds off, the feet held
+   only by their adhesion actuators at 1.5x and 0.7x that force (soft
+   contacts on). Reported, not asserted (docs/mujoco.md: what happens).
 
 Prints the figures; exits non-zero when a check fails.
 """
@@ -208,7 +213,7 @@ def check_urdf_import(urdf, mjcf_model, g):
     return u.njnt == 6 and worst < TOL_TORQUE
 
 
-def simulate(m, rows, c, contacts):
+def simulate(m, rows, c, contacts, welds=True):
     m.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
     if not contacts:
         m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
@@ -226,7 +231,7 @@ def simulate(m, rows, c, contacts):
     adhesion = [m.actuator(f"leg{i}_adhesion").id for i in (1, 2, 3)]
     cols = lambda key, unit: [f"leg{i}_{key}{j}_{unit}" for i in (1, 2, 3) for j in (1, 2)]
     q_cols, qd_cols, tau_cols = cols("q", "rad"), cols("qd", "rad_s"), cols("tau", "Nm")
-    path_err, landing, ff_sum, pd_sum = 0.0, [], 0.0, 0.0
+    path_err, landing, ff_sum, pd_sum, off_wall = 0.0, [], 0.0, 0.0, 0.0
 
     def row_at(t):
         k = min(int(round(t / (t_rows[1] - t_rows[0]))), len(rows) - 1)
@@ -249,7 +254,7 @@ def simulate(m, rows, c, contacts):
                 qc = np.zeros(4)
                 mujoco.mju_negQuat(qc, d.xquat[b])
                 m.eq_data[eq, 6:10] = qc
-            d.eq_active[eq] = want
+            d.eq_active[eq] = want and welds
             hold[i] = want
 
     for k in range(steps + 1):
@@ -263,6 +268,9 @@ def simulate(m, rows, c, contacts):
         d.ctrl[adhesion] = [r[f"leg{i}_adhere"] for i in (1, 2, 3)]
         ff_sum += np.abs(ff).sum()
         pd_sum += np.abs(pd).sum()
+        for i in range(3):
+            if r[f"leg{i + 1}_adhere"] == 1:
+                off_wall = max(off_wall, 1000 * abs(d.site(f"leg{i + 1}_foot").xpos[2]))
         want_body = np.array([r["body_x_m"], r["body_y_m"], r["body_z_m"]])
         path_err = max(path_err, 1000 * np.linalg.norm(d.body("trunk").xpos - want_body))
         if k < steps:
@@ -273,7 +281,46 @@ def simulate(m, rows, c, contacts):
             target = np.array([r[f"leg{i + 1}_foot_x_m"], r[f"leg{i + 1}_foot_y_m"], 0.0])
             landing.append((i + 1, d.time, 1000 * np.linalg.norm(d.site(f"leg{i + 1}_foot").xpos - target)))
     tilt = 2 * math.degrees(math.acos(min(1.0, abs(d.body("trunk").xquat[0]))))
+    simulate.off_wall_mm = off_wall
     return path_err, landing, ff_sum / (ff_sum + pd_sum), tilt
+
+
+def check_holding_force():
+    """Check 3: MuJoCo's feet held by adhesion alone at 1.5x and 0.7x the
+    holding force tripod finds necessary for a foot like MuJoCo's."""
+    cups = os.path.join(HERE, "..", "configs", "hazra-hui-cups.toml")
+    text = open(cups).read()
+    cup = 'model = "suction-cup"\nradius = 0.01\nholding_force = 20.0\nmu = 0.5\n'
+    # MuJoCo's foot: a 3 mm sphere, friction 1, rolling coefficient 3 mm, no
+    # torsional friction (mjcf.rs); at 1 N of holding force the pad's tilt
+    # arm is moment_capacity / holding_force = 3 mm.
+    pad = 'model = "pad"\nholding_force = 1.0\nmu = 1.0\nmoment_capacity = 0.003\ntwist_capacity = 1e-9\n'
+    text = text.replace(cup, pad).replace("safety_factor = 1.5", "safety_factor = 1.0")
+    with tempfile.TemporaryDirectory() as cwd:
+        cfg = os.path.join(cwd, "pad.toml")
+        open(cfg, "w").write(text)
+        import json
+        out = subprocess.run([TRIPOD, "check", cfg, "--format", "json", "--allow-falls"], cwd=cwd,
+                             capture_output=True, text=True)
+        if out.returncode != 0:
+            print(f"check 3: tripod check failed: {out.stderr.strip()}")
+            return
+        need = json.loads(out.stdout)["stability"]["smallest_holding_n"]
+        if need[0] is None:
+            print("check 3: tripod finds no holding force that holds the robot with MuJoCo's feet")
+            return
+        f = max(need)
+        tripod("export", "controls", cfg, "-o", "controls.csv", "--rate", "1000", cwd=cwd)
+        rows = load_controls(os.path.join(cwd, "controls.csv"))
+        c = tomllib.load(open(cfg, "rb"))
+        for factor in (1.5, 0.7):
+            path = os.path.join(cwd, f"m{factor}.xml")
+            tripod("export", "mjcf", cfg, "-o", path, "--holding-force", f"{factor * f}", cwd=cwd)
+            m = mujoco.MjModel.from_xml_path(path)
+            err, _, _, tilt = simulate(m, rows, c, contacts=True, welds=False)
+            print(f"check 3: adhesion {factor}x tripod's {f:.4f} N = {factor * f:.4f} N per foot, no welds:"
+                  f" largest trunk path error {err:.3f} mm, support feet off the wall up to"
+                  f" {simulate.off_wall_mm:.3f} mm, trunk tilt at the end {tilt:.3f} deg")
 
 
 def main():
@@ -298,7 +345,7 @@ def main():
             print(f"forward ({label}): landing errors: " + ", ".join(f"leg {i} at {t:.2f} s: {e:.3f} mm" for i, t, e in landing))
             if not contacts:
                 ok &= path < TOL_PATH and worst < TOL_LANDING
-    print("check 3 (holding force 1.5x / 0.7x): not run: tripod has no adhesion analysis yet")
+    check_holding_force()
     print("mujoco", mujoco.__version__, "agrees with tripod" if ok else "DISAGREES with tripod")
     sys.exit(0 if ok else 1)
 

@@ -42,7 +42,7 @@ pub(crate) fn line_moment(p: &ContactProblem) -> Option<f64> {
     let pb = Vec3::new(p.feet[b].position.x, p.feet[b].position.y, 0.0);
     let d = pb - pa;
     let n = d.norm();
-    if !(n > 0.0) {
+    if n.is_nan() || n <= 0.0 {
         return None;
     }
     Some((d / n).dot(&p.required.about(pa).moment))
