@@ -115,3 +115,28 @@ fn the_figure_3_ranges_in_plots_md_are_what_report_prints() {
         "{peak}"
     );
 }
+
+#[test]
+fn the_readme_smallest_cup_is_what_the_sweep_prints() {
+    let dir = std::env::temp_dir().join(format!("tripod-docs-cup-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("sweep.csv");
+    let printed = tripod(&[
+        "sweep",
+        "configs/hazra-hui-cups-vacuum.toml",
+        "--rate",
+        "100",
+        "--set",
+        "legs[*].contact.radius=0.0060:0.0070:11",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let line = printed
+        .lines()
+        .find(|l| l.starts_with("stays on the wall"))
+        .unwrap_or_else(|| panic!("no stability answer in:\n{printed}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    for d in ["README.md", "docs/stability.md"] {
+        assert!(doc(d).contains(line.trim()), "{d} does not quote `{line}`");
+    }
+}

@@ -21,7 +21,8 @@
 //! One module per command in `cmd/` (its arguments, its terminal text and
 //! JSON shapes), shared helpers in `cmd::common`, all file output in
 //! [`output`] (one atomic writer, the run folder as one unit, signals,
-//! terminal escaping). The simulation driver (`simulate`), the pictures
+//! terminal escaping). The simulation driver (`simulate`), the per-sample
+//! stability outputs (`onwall`), the pictures
 //! (`pictures`), the report tables (`report`), and
 //! the sweep's engine (`sweep`) are the library work the commands call.
 //!
