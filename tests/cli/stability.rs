@@ -520,3 +520,39 @@ fn paper_mode_with_reactions_warns() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!stderr(&o).contains("warning"));
 }
+
+/// The stability picture: drawn (and in report.html) only with contacts.
+#[test]
+fn the_stability_picture_only_with_contacts() {
+    let dir = tempdir("stab-picture");
+    let c = cups_config();
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            c.to_str().unwrap(),
+            "--rate",
+            "20",
+            "-o",
+            "cups",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let png = std::fs::read(dir.join("cups/stability.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"));
+    let svg = std::fs::read_to_string(dir.join("cups/stability.svg")).unwrap();
+    assert!(svg.contains("Foot 3: tilt margin"));
+    let html = std::fs::read_to_string(dir.join("cups/report.html")).unwrap();
+    assert!(html.contains("Does it stay on the wall?"));
+    // `tripod plot` draws it again from the folder.
+    std::fs::remove_file(dir.join("cups/stability.png")).unwrap();
+    let o = tripod(&dir, &["plot", "cups"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(dir.join("cups/stability.png").exists());
+    // The default robot into the same folder: the stale picture goes.
+    let o = tripod(&dir, &["simulate", "--rate", "20", "-o", "cups"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!dir.join("cups/stability.png").exists());
+    let html = std::fs::read_to_string(dir.join("cups/report.html")).unwrap();
+    assert!(!html.contains("Does it stay on the wall?"));
+}

@@ -97,6 +97,7 @@ fn draw_into(run: &Run, cfg: &RobotConfig, dir: &Path) -> Result<Pictures, AppEr
 fn remove_stale(dir: &Path) -> usize {
     tripod_plot::FILE_NAMES
         .iter()
+        .chain(&tripod_plot::STABILITY_FILE_NAMES)
         .filter(|name| std::fs::remove_file(dir.join(name)).is_ok())
         .count()
 }

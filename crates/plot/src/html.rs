@@ -33,6 +33,8 @@ pub(crate) struct Page<'a> {
     pub gait: Image,
     pub paths: Image,
     pub workspace: Image,
+    /// With the stability outputs (issue 11).
+    pub stability: Option<Image>,
 }
 
 const CSS: &str = r#"
@@ -543,6 +545,15 @@ pub(crate) fn report(page: &Page<'_>) -> String {
         "reachable workspace of each leg",
         "fig-workspace",
     );
+    if let Some(st) = &page.stability {
+        out.push_str(r#"<h2 id="stability">Does it stay on the wall?</h2>"#);
+        img(
+            &mut out,
+            st,
+            "holding force and margins per foot",
+            "fig-stability",
+        );
+    }
     tables(&mut out, &page.run.stats, page.run.settings.cycles);
     let _ = write!(
         out,

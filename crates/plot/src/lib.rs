@@ -186,6 +186,10 @@ pub const FILE_NAMES: [&str; 14] = [
     "report.html",
 ];
 
+/// The files [`render_all`] adds after [`FILE_NAMES`] for a run with the
+/// stability outputs (a config with contacts, issue 11).
+pub const STABILITY_FILE_NAMES: [&str; 2] = ["stability.png", "stability.svg"];
+
 const FONT_FAMILY: &str = "sans-serif";
 
 /// Registers the embedded font family with plotters, once per process.
@@ -201,7 +205,8 @@ fn ensure_font() -> Result<(), Error> {
 
 /// Renders every picture, the animation and the report of `run` for the
 /// robot `cfg` (the config that made it: the caller checks that against
-/// the run's settings) in memory, in the order of [`FILE_NAMES`]; writes
+/// the run's settings) in memory, in the order of [`FILE_NAMES`], then,
+/// for a run with the stability outputs, [`STABILITY_FILE_NAMES`]; writes
 /// nothing.
 ///
 /// Fails with [`Error::Font`] or [`Error::Draw`] when drawing fails.
@@ -231,6 +236,7 @@ pub fn render_all(run: &Run, cfg: &RobotConfig, opts: &Options) -> Result<Vec<Ou
     push_pair("paths", &paths);
     let ws = pictures::workspace::workspace(run, cfg, &made, opts.workspace_grid)?;
     push_pair("workspace", &ws);
+    let stab = pictures::stability::stability(run, cfg, &made)?;
     let frames = anim::Frames::new(run, cfg, opts.fps);
     out.push(Output {
         name: "climb.svg".into(),
@@ -253,10 +259,22 @@ pub fn render_all(run: &Run, cfg: &RobotConfig, opts: &Options) -> Result<Vec<Ou
         gait: image(&gait, "gait", true),
         paths: image(&paths, "paths", false),
         workspace: image(&ws, "workspace", false),
+        stability: stab.as_ref().map(|r| image(r, "stability", true)),
     };
     out.push(Output {
         name: "report.html".into(),
         bytes: html::report(&page).into_bytes(),
     });
+    if let Some(r) = &stab {
+        for (name, bytes) in STABILITY_FILE_NAMES
+            .iter()
+            .zip([r.png.clone(), r.svg.clone().into_bytes()])
+        {
+            out.push(Output {
+                name: name.to_string(),
+                bytes,
+            });
+        }
+    }
     Ok(out)
 }

@@ -29,7 +29,12 @@ pub(crate) fn run(args: PlotArgs) -> Result<String, AppError> {
         config,
         overrides,
     } = args;
-    let folder = RunFolder::open(&dir, &tripod_plot::FILE_NAMES)?;
+    let names: Vec<&str> = tripod_plot::FILE_NAMES
+        .iter()
+        .chain(&tripod_plot::STABILITY_FILE_NAMES)
+        .copied()
+        .collect();
+    let folder = RunFolder::open(&dir, &names)?;
     match pictures::plot_into(&dir, config.as_deref(), &overrides, folder.staging())
         .map_err(|e| folder.unstage(e))?
     {

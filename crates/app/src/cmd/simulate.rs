@@ -37,6 +37,7 @@ pub struct SimulateArgs {
 pub fn run_files() -> Vec<&'static str> {
     let mut v = vec![tripod_record::CSV_FILE, tripod_record::MANIFEST_FILE];
     v.extend(tripod_plot::FILE_NAMES);
+    v.extend(tripod_plot::STABILITY_FILE_NAMES);
     v
 }
 
@@ -86,7 +87,10 @@ pub(crate) fn run(args: SimulateArgs) -> Result<String, AppError> {
             let n = installed
                 .removed
                 .iter()
-                .filter(|r| tripod_plot::FILE_NAMES.contains(&r.as_str()))
+                .filter(|r| {
+                    tripod_plot::FILE_NAMES.contains(&r.as_str())
+                        || tripod_plot::STABILITY_FILE_NAMES.contains(&r.as_str())
+                })
                 .count();
             Pictures::Skipped(if n > 0 {
                 format!(

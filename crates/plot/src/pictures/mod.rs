@@ -4,4 +4,5 @@ pub(crate) mod figure3;
 pub(crate) mod gait;
 pub(crate) mod joints;
 pub(crate) mod paths;
+pub(crate) mod stability;
 pub(crate) mod workspace;
