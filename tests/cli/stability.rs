@@ -101,7 +101,8 @@ fn ten_mm_cups_hold_and_match_the_hand_case() {
     let smallest = num(&s["smallest_holding_n"][0]);
     assert!((smallest - hand).abs() / hand < 1e-3, "{smallest}");
     // Text: one line per stage.
-    let o = tripod(&dir, &["report", c.to_str().unwrap()]);
+    // (At 100 Hz: the report's run solves the contact problem at every sample.)
+    let o = tripod(&dir, &["report", c.to_str().unwrap(), "--rate", "100"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
@@ -144,4 +145,414 @@ fn configs_without_contacts_have_no_stability_output() {
     assert!(json(&o).get("stability").is_none());
     let o = tripod(&dir, &["check"]);
     assert!(!stdout(&o).contains("stability"));
+}
+
+/// The first data row (0-based) with exactly two support feet, from the
+/// phase columns of a run's CSV (the gait alone, not the stability code).
+fn first_two_foot_row(header: &[String], rows: &[csv::StringRecord]) -> usize {
+    let phase: Vec<usize> = (1..=3)
+        .map(|l| super::col(header, &format!("leg{l}_phase")))
+        .collect();
+    rows.iter()
+        .position(|r| phase.iter().filter(|&&c| &r[c] == "support").count() == 2)
+        .expect("a sample with two support feet")
+}
+
+#[test]
+fn simulate_point_feet_tip_at_the_first_two_foot_sample() {
+    let dir = tempdir("stab-sim-point");
+    // The instant, from a run that holds (bonded pads), by its phases.
+    let pad = "model = \"pad\"\nholding_force = 1000.0\nmu = 5.0\nmoment_capacity = 100.0";
+    let bonded = variant(&dir, "bonded.toml", pad, "gravity = [0.0, -9.81, 0.0]");
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            bonded.to_str().unwrap(),
+            "--no-plots",
+            "--rate",
+            "100",
+            "-o",
+            "bonded",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (h, rows) = super::read_csv(&dir.join("bonded/simulation.csv"));
+    let k = first_two_foot_row(&h, &rows);
+    let t0: f64 = rows[k][super::col(&h, "t_s")].parse().unwrap();
+    let falls = super::col(&h, "falls");
+    assert!(rows.iter().all(|r| &r[falls] == "0"));
+
+    let p = variant(
+        &dir,
+        "point.toml",
+        "model = \"point\"\nmu = 0.5",
+        "gravity = [0.0, -9.81, 0.0]",
+    );
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            p.to_str().unwrap(),
+            "--no-plots",
+            "--rate",
+            "100",
+            "-o",
+            "point",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains(&format!(
+            "t = {t0:.3} s, stage 1: falls by tip about the support line"
+        )),
+        "{err}"
+    );
+    // Nothing half-written.
+    assert!(!dir.join("point/simulation.csv").exists());
+
+    // --allow-falls: every two-point-foot sample is marked, its feet empty.
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            p.to_str().unwrap(),
+            "--no-plots",
+            "--rate",
+            "100",
+            "-o",
+            "point",
+            "--allow-falls",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v = json(&o);
+    let (h, rows) = super::read_csv(&dir.join("point/simulation.csv"));
+    let (falls, normal) = (super::col(&h, "falls"), super::col(&h, "leg1_normal_N"));
+    let phase: Vec<usize> = (1..=3)
+        .map(|l| super::col(&h, &format!("leg{l}_phase")))
+        .collect();
+    let mut marked = 0;
+    for r in &rows {
+        let two = phase.iter().filter(|&&c| &r[c] == "support").count() == 2;
+        assert_eq!(&r[falls] == "1", two);
+        if two {
+            marked += 1;
+            assert_eq!(&r[normal], "");
+        }
+    }
+    assert_eq!(num(&v["stability"]["falling_samples"]), marked as f64);
+    assert!(
+        v["stability"]["first_fall"]
+            .as_str()
+            .unwrap()
+            .starts_with(&format!("t = {t0:.3} s"))
+    );
+    // The checking reader takes the file back (`tripod plot` loads the run).
+    let o = tripod(&dir, &["plot", "point"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn default_config_csv_has_no_stability_columns() {
+    let dir = tempdir("stab-sim-default");
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            "--no-plots",
+            "--rate",
+            "50",
+            "-o",
+            "r",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (h, _) = super::read_csv(&dir.join("r/simulation.csv"));
+    assert!(!h.iter().any(|c| c == "falls" || c.ends_with("_normal_N")));
+    let v = json(&o);
+    assert!(v.get("stability").is_none() && v.get("warnings").is_none());
+}
+
+/// On a floor (gravity into the surface) with resting feet the robot stands
+/// exactly when its centre of mass projects inside the support region:
+/// two resting point feet (a segment: the CG is never on it) tip at every
+/// sample, the moment about the line `W d` with `d` the CG's distance from
+/// it; feet that are discs of radius `r` (suction cups with a holding force
+/// of 1 uN, 1e-6 of the weight) stand exactly where `d < r`.
+#[test]
+fn floor_stands_exactly_when_the_cg_projects_inside_the_support() {
+    let dir = tempdir("stab-floor");
+    let floor = "gravity = [0.0, 0.0, -9.81]";
+    let p = variant(
+        &dir,
+        "point.toml",
+        "model = \"point\"\nholding_force = 0.0\nmu = 0.5",
+        floor,
+    );
+    let run = |cfg: &Path, out: &str| {
+        let o = tripod(
+            &dir,
+            &[
+                "simulate",
+                cfg.to_str().unwrap(),
+                "--no-plots",
+                "--rate",
+                "100",
+                "-o",
+                out,
+                "--allow-falls",
+            ],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        super::read_csv(&dir.join(out).join("simulation.csv"))
+    };
+    // The CG's distance from the support line of each row.
+    let distance = |h: &[String], r: &csv::StringRecord| {
+        let f = |name: &str| -> f64 { r[super::col(h, name)].parse().unwrap() };
+        let sup: Vec<usize> = (1..=3)
+            .filter(|l| &r[super::col(h, &format!("leg{l}_phase"))] == "support")
+            .collect();
+        assert_eq!(sup.len(), 2);
+        let (a, b) = (sup[0], sup[1]);
+        let (ax, ay) = (
+            f(&format!("leg{a}_foot_x_m")),
+            f(&format!("leg{a}_foot_y_m")),
+        );
+        let (ux, uy) = (
+            f(&format!("leg{b}_foot_x_m")) - ax,
+            f(&format!("leg{b}_foot_y_m")) - ay,
+        );
+        let (cx, cy) = (f("body_x_m") - ax, f("body_y_m") - ay);
+        (cx * uy - cy * ux).abs() / ux.hypot(uy)
+    };
+    let (h, rows) = run(&p, "point");
+    let falls = super::col(&h, "falls");
+    assert!(rows.iter().all(|r| &r[falls] == "1"));
+    // The one line of the first sample: moment required W d (the motion's
+    // accelerations at the CG's height add well under 1 %).
+    let o = tripod(&dir, &["check", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let err = stderr(&o);
+    let m: f64 = err
+        .split("moment required ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("{err}"));
+    let w = 0.142 * 9.81;
+    let d0 = distance(&h, &rows[0]);
+    assert!(
+        (m - w * d0).abs() < 0.01 * w * d0,
+        "{m} vs W d = {}",
+        w * d0
+    );
+
+    let r = 0.055;
+    let cup = format!("model = \"suction-cup\"\nradius = {r}\nholding_force = 1e-6\nmu = 0.5");
+    let p = variant(&dir, "discs.toml", &cup, floor);
+    let (h, rows) = run(&p, "discs");
+    let falls = super::col(&h, "falls");
+    let (mut stand, mut fall) = (0, 0);
+    for row in &rows {
+        let d = distance(&h, row);
+        if d < r * 0.99 {
+            assert_eq!(&row[falls], "0", "d = {d}");
+            stand += 1;
+        } else if d > r * 1.01 {
+            assert_eq!(&row[falls], "1", "d = {d}");
+            fall += 1;
+        }
+    }
+    assert!(stand > 100 && fall > 100, "{stand} {fall}");
+}
+
+#[test]
+fn allow_falls_takes_no_value() {
+    let dir = tempdir("stab-hostile");
+    for args in [
+        &["simulate", "--allow-falls=yes"][..],
+        &["simulate", "--allow-falls", "--allow-falls", "--no-plots"][..],
+    ] {
+        let o = tripod(&dir, args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"));
+    }
+}
+
+/// `legs[*]` sweeps the three cups alike and the table carries the
+/// stability results: at 60 kPa a 6.0 mm cup falls, a 7.0 mm one holds
+/// (the hand case `r^3 >= S W h / (2 dp pi)` gives 6.52 mm).
+#[test]
+fn sweep_carries_the_stability_results() {
+    let dir = tempdir("stab-sweep");
+    let cfg =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-cups-vacuum.toml");
+    let o = tripod(
+        &dir,
+        &[
+            "sweep",
+            cfg.to_str().unwrap(),
+            "--rate",
+            "20",
+            "--set",
+            "legs[*].contact.radius=0.006,0.007",
+            "-o",
+            "s.csv",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("stays on the wall (no falling sample) in 1 of 2 combinations; the first in the grid: legs[*].contact.radius = 0.007"),
+        "{}",
+        stdout(&o)
+    );
+    let (h, rows) = super::read_csv(&dir.join("s.csv"));
+    let (f, s, hold) = (
+        super::col(&h, "falling_samples"),
+        super::col(&h, "min_safety_factor"),
+        super::col(&h, "leg1_smallest_holding_N"),
+    );
+    assert_ne!(&rows[0][f], "0");
+    assert_eq!(&rows[1][f], "0");
+    let s0: f64 = rows[0][s].parse().unwrap();
+    let s1: f64 = rows[1][s].parse().unwrap();
+    assert!(s0 < 1.5 && s1 > 1.5, "{s0} {s1}");
+    // The smallest holding force at 7 mm is below what the cup holds.
+    let held = 60000.0 * std::f64::consts::PI * 0.007f64.powi(2);
+    let need: f64 = rows[1][hold].parse().unwrap();
+    assert!(need < held && need > 0.5 * held, "{need} {held}");
+    // A swept key that is not in the config names it.
+    let o = tripod(
+        &dir,
+        &[
+            "sweep",
+            cfg.to_str().unwrap(),
+            "--set",
+            "legs[*].contact.radiu=0.01",
+            "-o",
+            "t.csv",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("legs[*].contact.radiu"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// The paper gait with foot reactions warns (stderr and JSON), once.
+#[test]
+fn paper_mode_with_reactions_warns() {
+    let dir = tempdir("stab-paper-warn");
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            "--mode",
+            "paper",
+            "--no-plots",
+            "--rate",
+            "10",
+            "-o",
+            "r",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(
+        err.matches("warning: gait mode paper with").count(),
+        1,
+        "{err}"
+    );
+    let v = json(&o);
+    assert!(
+        v["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("cannot do positive work")
+    );
+    // check: a config in paper mode with reactions (the paper reading's
+    // file with its reactions switched back on).
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-paper-reading.toml"),
+    )
+    .unwrap();
+    let p = dir.join("paper.toml");
+    std::fs::write(
+        &p,
+        text.replace("foot_reactions = \"none\"", "foot_reactions = \"min-norm\""),
+    )
+    .unwrap();
+    let o = tripod(&dir, &["check", p.to_str().unwrap(), "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        json(&o)["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("gait mode paper")
+    );
+    assert!(stderr(&o).contains("warning: gait mode paper"));
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            "--mode",
+            "paper",
+            "--reactions",
+            "none",
+            "--no-plots",
+            "--rate",
+            "10",
+            "-o",
+            "n",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("warning"));
+}
+
+/// The stability picture: drawn (and in report.html) only with contacts.
+#[test]
+fn the_stability_picture_only_with_contacts() {
+    let dir = tempdir("stab-picture");
+    let c = cups_config();
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            c.to_str().unwrap(),
+            "--rate",
+            "20",
+            "-o",
+            "cups",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let png = std::fs::read(dir.join("cups/stability.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"));
+    let svg = std::fs::read_to_string(dir.join("cups/stability.svg")).unwrap();
+    assert!(svg.contains("Foot 3: tilt margin"));
+    let html = std::fs::read_to_string(dir.join("cups/report.html")).unwrap();
+    assert!(html.contains("Does it stay on the wall?"));
+    // `tripod plot` draws it again from the folder.
+    std::fs::remove_file(dir.join("cups/stability.png")).unwrap();
+    let o = tripod(&dir, &["plot", "cups"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(dir.join("cups/stability.png").exists());
+    // The default robot into the same folder: the stale picture goes.
+    let o = tripod(&dir, &["simulate", "--rate", "20", "-o", "cups"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!dir.join("cups/stability.png").exists());
+    let html = std::fs::read_to_string(dir.join("cups/report.html")).unwrap();
+    assert!(!html.contains("Does it stay on the wall?"));
 }

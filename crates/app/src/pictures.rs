@@ -98,6 +98,7 @@ fn remove_stale(dir: &Path) -> usize {
     tripod_plot::FILE_NAMES
         .iter()
         .chain(&tripod_plot::MOTOR_FILE_NAMES)
+        .chain(&tripod_plot::STABILITY_FILE_NAMES)
         .filter(|name| std::fs::remove_file(dir.join(name)).is_ok())
         .count()
 }

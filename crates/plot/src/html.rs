@@ -35,6 +35,8 @@ pub(crate) struct Page<'a> {
     pub workspace: Image,
     /// The torque-speed plot, with `[motors]`.
     pub torque_speed: Option<Image>,
+    /// With the stability outputs (issue 11).
+    pub stability: Option<Image>,
 }
 
 const CSS: &str = r#"
@@ -552,6 +554,15 @@ pub(crate) fn report(page: &Page<'_>) -> String {
             ts,
             "operating points over each motor's envelope",
             "fig-torque-speed",
+        );
+    }
+    if let Some(st) = &page.stability {
+        out.push_str(r#"<h2 id="stability">Does it stay on the wall?</h2>"#);
+        img(
+            &mut out,
+            st,
+            "holding force and margins per foot",
+            "fig-stability",
         );
     }
     tables(&mut out, &page.run.stats, page.run.settings.cycles);

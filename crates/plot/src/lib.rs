@@ -191,6 +191,9 @@ pub const FILE_NAMES: [&str; 14] = [
 /// The files [`render_all`] adds when the config has `[motors]` (after
 /// `workspace.svg`).
 pub const MOTOR_FILE_NAMES: [&str; 2] = ["torque-speed.png", "torque-speed.svg"];
+/// The files [`render_all`] adds after [`FILE_NAMES`] for a run with the
+/// stability outputs (a config with contacts, issue 11).
+pub const STABILITY_FILE_NAMES: [&str; 2] = ["stability.png", "stability.svg"];
 
 const FONT_FAMILY: &str = "sans-serif";
 
@@ -208,7 +211,8 @@ fn ensure_font() -> Result<(), Error> {
 /// Renders every picture, the animation and the report of `run` for the
 /// robot `cfg` (the config that made it: the caller checks that against
 /// the run's settings) in memory, in the order of [`FILE_NAMES`] (with
-/// [`MOTOR_FILE_NAMES`] after `workspace.svg` when `cfg` has `[motors]`);
+/// [`MOTOR_FILE_NAMES`] after `workspace.svg` when `cfg` has `[motors]`),
+/// then, for a run with the stability outputs, [`STABILITY_FILE_NAMES`];
 /// writes nothing.
 ///
 /// Fails with [`Error::Font`] or [`Error::Draw`] when drawing fails.
@@ -245,6 +249,7 @@ pub fn render_all(run: &Run, cfg: &RobotConfig, opts: &Options) -> Result<Vec<Ou
     if let Some(r) = &torque_speed {
         push_pair("torque-speed", r);
     }
+    let stab = pictures::stability::stability(run, cfg, &made)?;
     let frames = anim::Frames::new(run, cfg, opts.fps);
     out.push(Output {
         name: "climb.svg".into(),
@@ -270,10 +275,22 @@ pub fn render_all(run: &Run, cfg: &RobotConfig, opts: &Options) -> Result<Vec<Ou
         torque_speed: torque_speed
             .as_ref()
             .map(|r| image(r, "torque-speed", false)),
+        stability: stab.as_ref().map(|r| image(r, "stability", true)),
     };
     out.push(Output {
         name: "report.html".into(),
         bytes: html::report(&page).into_bytes(),
     });
+    if let Some(r) = &stab {
+        for (name, bytes) in STABILITY_FILE_NAMES
+            .iter()
+            .zip([r.png.clone(), r.svg.clone().into_bytes()])
+        {
+            out.push(Output {
+                name: name.to_string(),
+                bytes,
+            });
+        }
+    }
     Ok(out)
 }

@@ -445,6 +445,9 @@ fn run_of(cfg: &tripod_config::RobotConfig) -> Result<Option<tripod_record::Run>
         out: None,
         rate,
         cycles: 1,
+        // Only the picture: a returned design has passed the stability
+        // check already, and the base config's figure must not fail.
+        allow_falls: true,
     };
     Ok(crate::simulate::simulate_recorded(cfg, &opts, true)?.1)
 }

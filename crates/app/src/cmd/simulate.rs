@@ -25,6 +25,10 @@ pub struct SimulateArgs {
     /// Format of the summary on stdout (the CSV is the same either way).
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
+    /// With contacts configured: keep simulating where the robot falls and
+    /// mark those samples (CSV column `falls`) instead of ending with exit 4.
+    #[arg(long)]
+    pub allow_falls: bool,
 }
 
 /// The files of a run folder (`tripod simulate --out DIR`): the CSV, the
@@ -34,6 +38,7 @@ pub fn run_files() -> Vec<&'static str> {
     let mut v = vec![tripod_record::CSV_FILE, tripod_record::MANIFEST_FILE];
     v.extend(tripod_plot::FILE_NAMES);
     v.extend(tripod_plot::MOTOR_FILE_NAMES);
+    v.extend(tripod_plot::STABILITY_FILE_NAMES);
     v
 }
 
@@ -45,6 +50,7 @@ pub(crate) fn run(args: SimulateArgs) -> Result<String, AppError> {
         no_plots,
         run,
         format,
+        allow_falls,
     } = args;
     let mut cfg = load(config)?;
     run.overrides.apply(&mut cfg);
@@ -56,6 +62,7 @@ pub(crate) fn run(args: SimulateArgs) -> Result<String, AppError> {
         out: Some(folder.staging().to_path_buf()),
         rate: run.rate,
         cycles: run.cycles,
+        allow_falls,
     };
     let (mut summary, pictures) = (|| {
         let (summary, run) = crate::simulate::simulate_recorded(&cfg, &opts, !no_plots)?;
@@ -71,6 +78,9 @@ pub(crate) fn run(args: SimulateArgs) -> Result<String, AppError> {
     })()
     .map_err(|e| folder.unstage(e))?;
     let installed = folder.commit()?;
+    for w in &summary.warnings {
+        eprintln!("warning: {}", crate::output::escape(w));
+    }
     summary.csv = Some(out.join("simulation.csv"));
     let pictures = match pictures {
         Pictures::Written(files) => Pictures::Written(in_folder(&out, &files)),
@@ -78,7 +88,10 @@ pub(crate) fn run(args: SimulateArgs) -> Result<String, AppError> {
             let n = installed
                 .removed
                 .iter()
-                .filter(|r| tripod_plot::FILE_NAMES.contains(&r.as_str()))
+                .filter(|r| {
+                    tripod_plot::FILE_NAMES.contains(&r.as_str())
+                        || tripod_plot::STABILITY_FILE_NAMES.contains(&r.as_str())
+                })
                 .count();
             Pictures::Skipped(if n > 0 {
                 format!(

@@ -301,6 +301,9 @@ mod turning;
 /// Load-share weights in the reaction rules.
 mod load;
 
+/// The joints' bearing loads against the generic RNEA.
+mod bearing;
+
 /// The torque models and reaction rules parse their own names back; an
 /// unknown name lists the allowed ones.
 #[test]
