@@ -84,12 +84,20 @@ impl<'a> OnWall<'a> {
                         qd: l.qd,
                         qdd: l.qdd,
                     };
+                    // The leg's statics work in the trunk's axes: a
+                    // turning trunk (heading psi) sees {W}'s vectors
+                    // turned by -psi about the wall normal. (The turning
+                    // trunk's own rate terms are not in the bearing loads;
+                    // docs/stability.md section 11.)
+                    let (sn, cs) = (-g.heading).sin_cos();
+                    let turn = |v: Vec3| Vec3::new(cs * v.x - sn * v.y, sn * v.x + cs * v.y, v.z);
+                    let acc = turn(Vec3::new(g.body_acc.x, g.body_acc.y, 0.0));
                     let w = self.dynamics.legs()[i].joint_wrenches(
                         &js,
-                        g.body_acc,
-                        self.st.gravity,
-                        f.force,
-                        f.moment,
+                        tripod_dynamics::Vec2::new(acc.x, acc.y),
+                        turn(self.st.gravity),
+                        turn(f.force),
+                        turn(f.moment),
                     );
                     LegStability {
                         foot: FootStability {
