@@ -282,6 +282,29 @@ fn bench_contact(c: &mut Criterion) {
             )
         })
     });
+    // As a controller runs it: consecutive 1 kHz ticks, one
+    // `tripod_contact::Solver` kept across them (warm-started from the
+    // previous tick's multipliers).
+    let mut solver = tripod_contact::Solver::new();
+    let mut j = 0usize;
+    let n = ctrl.tick_count(1000.0).unwrap();
+    grp.bench_function("cups: 1 kHz tick + warm contact solve (min-norm)", |b| {
+        b.iter(|| {
+            j = (j + 1) % n;
+            tick(
+                &ctrl,
+                &mut data,
+                black_box(ctrl.tick_time(j, 1000.0)),
+                &mut out,
+            )
+            .unwrap();
+            black_box(
+                solver
+                    .solve(&problem(&out), tripod_contact::Objective::MinNorm)
+                    .unwrap(),
+            )
+        })
+    });
     grp.bench_function("cups: tick + contact solve + safety factor", |b| {
         b.iter(|| {
             k = (k + 1) % ts.len();
