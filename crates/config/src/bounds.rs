@@ -156,6 +156,12 @@ pub const BLEND_K: Bound = Bound {
     min: End::Open(1.0),
     ..Bound::closed(1.0, 1e3, "")
 };
+/// `gait.transfer_time` (optional, default 0; also less than
+/// `gait.cycle_time / 3`, checked by the validation and the gait).
+pub const TRANSFER_TIME: Bound = Bound::closed(0.0, 1e5, "s");
+/// The bounds of the optional gait keys, with their keys (kept apart from
+/// [`ALL`], whose ranges the paper config states; docs/cli.md states them).
+pub const GAIT_OPTIONAL: &[(&str, Bound)] = &[("gait.transfer_time", TRANSFER_TIME)];
 /// Each component of `gait.direction` (normalised by the config).
 pub const DIRECTION: Bound = Bound::closed(-1e3, 1e3, "");
 /// The least length of `gait.direction` before it is normalised.
@@ -324,7 +330,7 @@ mod tests {
 
     #[test]
     fn ends_are_as_stated() {
-        for (_, b) in ALL.iter().chain(MOTORS).chain(PATH) {
+        for (_, b) in ALL.iter().chain(MOTORS).chain(PATH).chain(GAIT_OPTIONAL) {
             let [lo, hi] = b.extremes();
             assert!(b.contains(lo) && b.contains(hi), "{b:?}");
             assert!(!b.contains(lo.next_down()), "{b:?}");

@@ -233,6 +233,8 @@ pub(crate) struct RawGait {
     pub blend_k: S<Real>,
     #[serde(default = "direction")]
     pub direction: S<Arr<2>>,
+    /// The load-transfer time (absent: 0, the paper's instant switch).
+    pub transfer_time: Option<S<Real>>,
 }
 
 #[derive(Deserialize, Clone, Copy)]

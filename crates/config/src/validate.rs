@@ -383,6 +383,25 @@ fn gait(cx: &Ctx<'_>, g: &RawGait) -> Result<GaitParams, Error> {
             ),
         ));
     }
+    let transfer_time = match &g.transfer_time {
+        None => 0.0,
+        Some(v) => {
+            let x = cx.num(v, "gait.transfer_time", &bounds::TRANSFER_TIME)?;
+            let stage = cycle_time / 3.0;
+            if x >= stage {
+                return Err(cx.value_err(
+                    v.span(),
+                    "gait.transfer_time",
+                    number(x),
+                    format!(
+                        "0 up to (not including) gait.cycle_time / 3 = {} s",
+                        number(stage)
+                    ),
+                ));
+            }
+            x
+        }
+    };
     let mode = match *g.mode.get_ref() {
         RawMode::Paper => GaitMode::Paper,
         RawMode::FixedFeet => GaitMode::FixedFeet,
@@ -395,6 +414,7 @@ fn gait(cx: &Ctx<'_>, g: &RawGait) -> Result<GaitParams, Error> {
         blend_k,
         direction: dir.normalize(),
         path: None,
+        transfer_time,
     })
 }
 

@@ -83,6 +83,12 @@ pub struct GaitParams {
     /// straight climb along `direction` with the given footholds and a
     /// trunk that never turns, as before.
     pub path: Option<PathPlan>,
+    /// The load-transfer time at the start of each stage, s (gait.md "Load
+    /// transfer"): all three feet on the wall while the leaving foot's load
+    /// weight ramps 1 -> 0 and the foot that landed at the stage's start
+    /// ramps 0 -> 1; the swing runs in the rest of the stage. 0: the
+    /// paper's instant switch. Allowed: `0 <= transfer_time < cycle_time / 3`.
+    pub transfer_time: Real,
 }
 
 /// A path for the CG with the trunk's heading and the foothold rule.
@@ -252,6 +258,10 @@ pub struct LegState {
     /// The foot relative to the CG in the body frame `{B}` (planar, turned
     /// by the heading), m.
     pub foot_body: Vec2,
+    /// The foot's load-share weight in `[0, 1]` (the dynamics'
+    /// `RobotState::load`): 1 for a full support foot, 0 for a swing foot,
+    /// in between during a load transfer (gait.md "Load transfer").
+    pub load: Real,
 }
 
 /// The whole robot at one instant.
@@ -296,6 +306,10 @@ pub struct Gait {
     cycles: usize,
     branches: [Branch; 3],
     stage_time: Real,
+    /// The load-transfer time at the start of each stage, s.
+    transfer: Real,
+    /// The time a swing lasts: `stage_time - transfer`, s.
+    swing_time: Real,
     /// The slot (stage) in which each leg swings.
     slot: [usize; 3],
     /// The swing foot's distance along its path in a stage.
@@ -387,7 +401,16 @@ impl Gait {
             slot[l] = k;
         }
         let stage_time = p.cycle_time / 3.0;
-        let swing_path = Lspb::new(0.0, p.stroke, stage_time, p.blend_k)?;
+        let transfer = p.transfer_time;
+        if !(transfer.is_finite() && transfer >= 0.0 && transfer < stage_time) {
+            return Err(Error::Parameter {
+                name: "gait.transfer_time",
+                value: transfer,
+                allowed: "0 <= transfer_time < cycle_time / 3 s",
+            });
+        }
+        let swing_time = stage_time - transfer;
+        let swing_path = Lspb::new(0.0, p.stroke, swing_time, p.blend_k)?;
         let (path, heading, footholds_rule) = match &p.path {
             None => (
                 Path::line(start.body.xy(), p.direction, Real::INFINITY)
@@ -475,11 +498,17 @@ impl Gait {
         let mut joint_paths = [[[swing_path; 2]; 3]; 3];
         for (k, stage) in joint_paths.iter_mut().enumerate() {
             for (i, leg) in stage.iter_mut().enumerate() {
+                // The swing leg's joints hold still during the transfer.
+                let duration = if p.swing_order[k] == i {
+                    swing_time
+                } else {
+                    stage_time
+                };
                 for (j, path) in leg.iter_mut().enumerate() {
                     *path = Lspb::new(
                         boundary[k][i][j],
                         boundary[k + 1][i][j],
-                        stage_time,
+                        duration,
                         p.blend_k,
                     )?;
                 }
@@ -500,6 +529,8 @@ impl Gait {
             cycles,
             branches,
             stage_time,
+            transfer,
+            swing_time,
             slot,
             swing_path,
             joint_paths,
@@ -557,9 +588,9 @@ impl Gait {
         let d = f - lift;
         for k in 1..FOOTHOLD_SWING_SAMPLES {
             let u = k as Real / FOOTHOLD_SWING_SAMPLES as Real;
-            let tau = self.stage_time * u;
+            let tau = self.swing_time * u;
             let frac = self.swing_path.sample(tau).q / self.params.stroke;
-            m = m.min(at(t0 - self.stage_time + tau, lift + d * frac));
+            m = m.min(at(t0 - self.swing_time + tau, lift + d * frac));
         }
         m
     }
@@ -590,7 +621,9 @@ impl Gait {
             for n in 0..self.cycles {
                 let g = 3 * n + self.slot[i];
                 let t_land = (g + 1) as Real * self.stage_time;
-                let t_next = (t_land + 2.0 * self.stage_time).min(end);
+                // Its support period lasts until it lifts off again, after
+                // the next swing's transfer.
+                let t_next = (t_land + 2.0 * self.stage_time + self.transfer).min(end);
                 let nominal = self.nominal_foothold(i, n);
                 let lift = self.footholds[i][n];
                 let score = |f: Vec2| self.foothold_margin(i, lift, f, t_land, t_next);
@@ -637,7 +670,7 @@ impl Gait {
                 } else {
                     self.path.start_direction()
                 };
-                let profile = Lspb::new(0.0, dist, self.stage_time, self.params.blend_k)?;
+                let profile = Lspb::new(0.0, dist, self.swing_time, self.params.blend_k)?;
                 self.swings[i][n] = (dir, profile);
             }
             self.foothold_margins[i] = margins;
@@ -779,17 +812,34 @@ impl Gait {
         out.arc_length = self.body_speed * t;
         let rotate = self.turning && (h.psi != 0.0 || h.rate != 0.0 || h.acc != 0.0);
         let foot_z = self.start.body.z - self.robot.legs()[0].params().height;
+        // The load transfer (gait.md "Load transfer"): the swing leg lifts
+        // off at `transfer`; before, its weight ramps 1 -> 0 while the leg
+        // that landed at the stage's start ramps 0 -> 1.
+        let landed = self.params.swing_order[(k + 2) % 3];
+        let ramp = if tau < self.transfer {
+            Some(smoothstep(tau / self.transfer))
+        } else {
+            None
+        };
+        // The time into the swing (negative before lift-off).
+        let swing_tau = tau - self.transfer;
         for i in 0..3 {
             let leg = &self.robot.legs()[i];
-            let swing = out.swing_leg == i;
+            let swing = out.swing_leg == i && ramp.is_none();
             let st = &mut out.legs[i];
             st.phase = if swing { Phase::Swing } else { Phase::Support };
+            st.load = match ramp {
+                _ if swing => 0.0,
+                Some(r) if out.swing_leg == i => 1.0 - r,
+                Some(r) if landed == i => r,
+                _ => 1.0,
+            };
             match self.params.mode {
                 GaitMode::FixedFeet => {
                     let lift = self.lift_point(i, s);
                     let (foot, vel, acc) = if swing {
                         let (dir, profile) = &self.swings[i][c];
-                        let p = profile.sample(tau);
+                        let p = profile.sample(swing_tau);
                         (lift + dir * p.q, dir * p.qd, dir * p.qdd)
                     } else {
                         (lift, Vec2::zeros(), Vec2::zeros())
@@ -832,8 +882,11 @@ impl Gait {
                 }
                 GaitMode::Paper => {
                     let mut q = [0.0; 2];
+                    // The swing leg's profiles start at lift-off (they hold
+                    // their start before it).
+                    let tj = if out.swing_leg == i { swing_tau } else { tau };
                     for j in 0..2 {
-                        let p = self.joint_paths[k][i][j].sample(tau);
+                        let p = self.joint_paths[k][i][j].sample(tj);
                         q[j] = p.q;
                         st.qd[j] = p.qd;
                         st.qdd[j] = p.qdd;
@@ -846,6 +899,16 @@ impl Gait {
             }
         }
         Ok(())
+    }
+
+    /// The load-transfer time at the start of each stage, s (0: none).
+    pub fn transfer_time(&self) -> Real {
+        self.transfer
+    }
+
+    /// The duration of a swing, `stage_time - transfer_time`, s.
+    pub fn swing_time(&self) -> Real {
+        self.swing_time
     }
 
     /// Checks one sample against the workspace rule and the branch of each leg.
@@ -941,4 +1004,11 @@ impl Gait {
             1
         }
     }
+}
+
+/// The load-transfer profile `3 u^2 - 2 u^3` for `u` in `[0, 1]`: 0 and 1 at
+/// the ends with zero slope there (C1), largest slope 1.5 at `u = 1/2`.
+pub fn smoothstep(u: Real) -> Real {
+    let u = u.clamp(0.0, 1.0);
+    u * u * (3.0 - 2.0 * u)
 }

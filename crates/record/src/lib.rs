@@ -232,6 +232,8 @@ impl Sample {
                         qdd: l.qdd,
                         foot_world: l.foot_world,
                         foot_body: l.foot_body,
+                        // The record holds no load weight; `Stats` reads none.
+                        load: if l.swing { 0.0 } else { 1.0 },
                     }
                 }),
                 ..GaitSample::default()

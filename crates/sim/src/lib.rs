@@ -159,6 +159,7 @@ pub fn tick(ctrl: &Controller, data: &mut TickData, t: Real, out: &mut Tick) -> 
             qdd: leg.qdd,
         };
         st.support[i] = leg.phase == Phase::Support;
+        st.load[i] = leg.load;
     }
     st.body_acceleration = s.body_acc;
     st.heading = s.heading;
