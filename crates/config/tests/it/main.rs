@@ -350,3 +350,4 @@ mod names;
 mod paths;
 mod ranges;
 mod shape;
+mod transfer;

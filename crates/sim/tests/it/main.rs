@@ -1,6 +1,7 @@
 //! The control tick: zero allocations, the torque split, the buffer runner,
 //! and the energy balance along a simulated cycle.
 
+mod transfer;
 mod turning;
 
 use tripod_config::{RobotConfig, paper_robot};
