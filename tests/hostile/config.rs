@@ -231,7 +231,10 @@ pub(crate) fn the_embedded_config_is_the_user_facing_file() {
 #[test]
 pub(crate) fn the_docs_state_every_range_the_config_checks() {
     let docs = include_str!("../../docs/cli.md");
-    for (keys, b) in tripod_config::bounds::ALL {
+    for (keys, b) in tripod_config::bounds::ALL
+        .iter()
+        .chain(tripod_config::bounds::GAIT_OPTIONAL)
+    {
         assert!(
             docs.contains(&format!("| {} |", b.describe()))
                 || docs.contains(&format!("| {}, ", b.describe()))
@@ -327,4 +330,84 @@ proptest! {
             let _ = run(&args.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
         }
     }
+}
+
+/// `gait.transfer_time` (docs/gait.md "Load transfer"): out of range, NaN,
+/// not below `cycle_time / 3`, a string or misspelt is exit 3 naming the
+/// file and the key; a transfer up to just below the stage time is a
+/// config that `check` and `simulate` either run or refuse with exit 4.
+#[test]
+pub(crate) fn bad_transfer_times_are_exit_3_naming_the_key() {
+    let d = scratch();
+    let with = |line: &str| {
+        tripod_config::PAPER_ROBOT_TOML.replacen(
+            "mode = \"fixed-feet\"\n",
+            &format!("mode = \"fixed-feet\"\n{line}\n"),
+            1,
+        )
+    };
+    for (k, (line, want)) in [
+        (
+            "transfer_time = -1",
+            "gait.transfer_time = -1 is out of range",
+        ),
+        (
+            "transfer_time = nan",
+            "gait.transfer_time = NaN is out of range",
+        ),
+        ("transfer_time = 2.0", "gait.cycle_time / 3 = 2 s"),
+        ("transfer_time = 1e300", "(allowed: 0 to 100000 s)"),
+        ("transfer_time = \"0.2\"", "transfer_time"),
+        ("transfer_tim = 0.2", "unknown field `transfer_tim`"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let path = d.join(format!("transfer-{k}.toml"));
+        std::fs::write(&path, with(line)).unwrap();
+        let p = path.display().to_string();
+        for cmd in ["check", "simulate"] {
+            let args: Vec<String> = vec![cmd.into(), p.clone(), "--rate".into(), "5".into()];
+            let args = if cmd == "check" {
+                args[..2].to_vec()
+            } else {
+                args
+            };
+            let e = run(&args).unwrap().unwrap_err();
+            assert_eq!(e.exit_code(), 3, "{line}: {e}");
+            assert!(e.message().contains(want), "{line}: {e}");
+            assert!(
+                e.message().contains(&format!("transfer-{k}.toml")),
+                "{line}: {e}"
+            );
+        }
+    }
+    for (k, line) in ["transfer_time = 0.2", "transfer_time = 1.999"]
+        .iter()
+        .enumerate()
+    {
+        let path = d.join(format!("transfer-ok-{k}.toml"));
+        std::fs::write(&path, with(line)).unwrap();
+        let p = path.display().to_string();
+        for args in [
+            vec!["check".to_string(), p.clone()],
+            vec![
+                "simulate".into(),
+                p.clone(),
+                "--rate".into(),
+                "20".into(),
+                "--no-plots".into(),
+                "--out".into(),
+                format!("transfer-out-{k}"),
+            ],
+        ] {
+            match run(&args).unwrap() {
+                Ok(_) => {}
+                Err(e) => assert_eq!(e.exit_code(), 4, "{line}: {e}"),
+            }
+        }
+    }
+    // The transfer of 0.2 s is feasible.
+    let ok = d.join("transfer-ok-0.toml").display().to_string();
+    assert!(run(&["check".to_string(), ok]).unwrap().is_ok());
 }

@@ -18,6 +18,12 @@
 //!   `qd = J^-1 pd`, `qdd = J^-1 (pdd - Jd qd)`, with `p` the foot relative
 //!   to the body.
 //!
+//! An optional load transfer ([`GaitParams::transfer_time`], gait.md "Load
+//! transfer") opens each stage with all three feet on the wall while the
+//! leaving foot's load weight ([`LegState::load`]) ramps 1 -> 0 and the
+//! landed foot's 0 -> 1 along [`smoothstep`]; the swing then runs in the
+//! rest of the stage. The default, 0, is the paper's instant switch.
+//!
 //! The planar model has no lift: the swing foot's path is its projection on
 //! the wall. A [`Gait`] is immutable; [`Gait::sample`] writes into a
 //! caller-owned [`GaitSample`] and allocates nothing.
