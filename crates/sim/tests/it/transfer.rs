@@ -253,3 +253,25 @@ fn load_transfer_works_on_a_path() {
     );
     assert!(b < a / 10.0, "off {a}, on {b}");
 }
+
+#[test]
+fn a_tick_in_a_transfer_allocates_nothing() {
+    let cfg = with_transfer(paper_robot(), GaitMode::FixedFeet, TX);
+    let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
+    let mut data = TickData::new();
+    let mut out = Tick::default();
+    tick(&ctrl, &mut data, 0.0, &mut out).unwrap();
+    let n = super::allocations_during(|| {
+        for t in [0.05, 0.1, 2.1, 4.15, 4.2, 5.0] {
+            tick(&ctrl, &mut data, t, &mut out).unwrap();
+        }
+    });
+    assert_eq!(n, 0);
+    // Mid-transfer of stage 3 (t = 4.1 s): three feet carry load.
+    tick(&ctrl, &mut data, 4.1, &mut out).unwrap();
+    assert!(
+        out.torques.feet.iter().all(|f| f.norm() > 0.0),
+        "{:?}",
+        out.torques.feet
+    );
+}
