@@ -189,6 +189,39 @@ fn the_fastest_cycle_passes_the_check_and_one_percent_faster_fails_it() {
     assert!(stderr(&o).contains("no [motors] section"), "{}", stderr(&o));
 }
 
+/// `tripod fastest` on a curved path (issue 13: "for the straight gait and
+/// for any path"): the 90-degree arc with SG90s on every joint; the motor
+/// check spans every cycle of the path, so the answer passes `tripod
+/// check` (which checks the whole path) and 1 % faster fails it.
+#[test]
+fn the_fastest_cycle_on_an_arc_passes_the_check_and_one_percent_faster_fails_it() {
+    let dir = tempdir("motors-fastest-arc");
+    let servo = servo_text("sg90");
+    let motors = &servo[servo.find("[motors]").expect("[motors] in sg90.toml")..];
+    let arc = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-arc90.toml"),
+    )
+    .unwrap();
+    assert!(arc.contains("cycle_time = 6.0"));
+    let with = |t: f64| {
+        format!(
+            "{}\n{motors}",
+            arc.replacen("cycle_time = 6.0", &format!("cycle_time = {t:?}"), 1)
+        )
+    };
+    let p = write(&dir, "arc.toml", &with(6.0));
+    let o = tripod(&dir, &["fastest", &p, "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = json(&o)["cycle_time_s"].as_f64().unwrap();
+    assert!(t > 0.05 && t < 6.0, "{t}");
+    let p = write(&dir, "found.toml", &with(t));
+    let o = tripod(&dir, &["check", &p]);
+    assert!(o.status.success(), "{t} s: {}", stderr(&o));
+    let p = write(&dir, "faster.toml", &with(0.99 * t));
+    let o = tripod(&dir, &["check", &p]);
+    assert_eq!(o.status.code(), Some(4), "{} s: {}", 0.99 * t, stdout(&o));
+}
+
 /// The torque-speed plot: in the pictures and report.html of a run with
 /// `[motors]`, absent without, and removed when a run without motors
 /// replaces one with them in the same folder.

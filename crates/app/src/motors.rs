@@ -23,16 +23,19 @@ pub(crate) fn check_motors(
     Ok(report.unwrap_or_else(|| MotorCheck::new(motors.motors()).report()))
 }
 
-/// One cycle of `cfg` at `rate` Hz: its statistics and, with `motors`, the
-/// motor check of the same samples (`tripod optimize` scores and checks a
-/// design in one pass).
+/// The motion of `cfg` at `rate` Hz, one cycle for a straight climb and
+/// every cycle a `[path]` holds (`Gait::planned_cycles`: each cycle of a
+/// curve loads the motors differently): its statistics and, with
+/// `motors`, the motor check of the same samples (`tripod optimize` scores
+/// and checks a design in one pass).
 pub(crate) fn run_cycle(
     cfg: &RobotConfig,
     motors: Option<&MotorSet>,
     rate: Real,
 ) -> Result<(Stats, Option<MotorReport>), AppError> {
-    check_size(cfg, rate, 1)?;
-    let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1)
+    let cycles = tripod_gait::Gait::planned_cycles(&cfg.gait);
+    check_size(cfg, rate, cycles)?;
+    let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, cycles)
         .map_err(sim_err(cfg))?;
     let mut data = TickData::new();
     let mut out = Tick::default();
