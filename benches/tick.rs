@@ -259,18 +259,7 @@ fn bench_contact(c: &mut Criterion) {
     let ts = times(6.0);
     let mut data = TickData::new();
     let mut out = Tick::default();
-    let problem = |out: &Tick| {
-        let s = &out.gait;
-        let req = out.torques.required;
-        st.problem(
-            Vec3::new(s.body.x, s.body.y, s.body.z),
-            [req.force.x, req.force.y],
-            req.moment,
-            mass,
-            std::array::from_fn(|i| [s.legs[i].foot_world.x, s.legs[i].foot_world.y]),
-            std::array::from_fn(|i| s.legs[i].phase == tripod_gait::Phase::Support),
-        )
-    };
+    let problem = |out: &Tick| tripod::contact_problem(&st, mass, out);
     let mut grp = c.benchmark_group("tick + contact");
     let mut k = 0;
     grp.bench_function("cups: tick + contact solve (min-norm)", |b| {

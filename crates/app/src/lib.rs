@@ -66,6 +66,7 @@ pub use cmd::optimize::{OptimizeArgs, OptimizeJson};
 pub use cmd::plot::PlotArgs;
 pub use cmd::report::ReportArgs;
 pub use cmd::simulate::{SimulateArgs, run_files};
+pub use cmd::stability::problem as contact_problem;
 pub use cmd::sweep::SweepArgs;
 pub use error::{AppError, exit};
 pub use simulate::{MAX_SAMPLES, SimOptions, Summary, columns, simulate};

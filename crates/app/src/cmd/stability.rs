@@ -82,8 +82,10 @@ fn fall_err(cfg: &RobotConfig, line: String) -> AppError {
     }
 }
 
-/// The contact problem of one tick ([`Stability::problem`]).
-pub(crate) fn problem(st: &Stability, mass: f64, out: &Tick) -> ContactProblem {
+/// The contact problem of one control tick ([`Stability::problem`] at the
+/// tick's CG, required wrench and feet): what `check`, `report`,
+/// `simulate` and the benches solve.
+pub fn problem(st: &Stability, mass: f64, out: &Tick) -> ContactProblem {
     let s = &out.gait;
     let req = out.torques.required;
     st.problem(
