@@ -154,9 +154,15 @@ proptest! {
 
     /// As a foot's weight goes to 0 with the two others on the wall, its
     /// force goes to 0 and every force and torque to the two-foot result,
-    /// continuously (`1e-9` of weight moves them by at most `1e-6` of the
-    /// force scale), under both rules; and a weight just below 1 differs
-    /// from 1 (the unweighted branch) only by as much.
+    /// continuously, under both rules: three decades of weight below
+    /// `1e-9` shrink the step to the limit at least a hundredfold (plus
+    /// `1e-10` of the force scale: the round-off of the 12 x 3 least
+    /// squares of `min-torque`, seen at 4e-11), which a jump at 0 cannot
+    /// do; and a weight just below 1 meets 1 (the unweighted branch) the
+    /// same way. (A bound in units of the force scale at one weight fails
+    /// honestly near a singular two-foot support, where the forces are
+    /// continuous but steep in the weight: a proptest found 1.9e-6 of the
+    /// scale at `1e-9` of weight there.)
     #[test]
     fn forces_are_continuous_in_the_weights(
         (legs, params) in robot_strategy(),
@@ -182,6 +188,16 @@ proptest! {
         let zero = at(0.0);
         let fs = force_scale(&model, &base, &zero);
         let ts = fs * reach_of(&model);
+        // The limit must exist and be well posed: two feet at one point
+        // (legs mounted on one hip, as the strategy can draw) cannot take
+        // a moment, so the leaving foot keeps carrying it at any weight >
+        // 0; two feet almost at one point make the forces continuous but
+        // arbitrarily steep in the weight. Keep the two staying feet at
+        // least 5 % of the reach apart.
+        let (_, p) = tick(&model, &base.state(&model));
+        let stay: Vec<usize> = (0..3).filter(|&i| i != which).collect();
+        let gap = (p.feet[stay[0]].position - p.feet[stay[1]].position).norm();
+        prop_assume!(gap >= 0.05 * reach_of(&model));
         let diff = |a: &RobotTorques, b: &RobotTorques| {
             let df = (0..3).map(|i| (a.feet[i] - b.feet[i]).norm()).fold(0.0, Real::max);
             let dt = (0..3)
@@ -190,20 +206,34 @@ proptest! {
                 .fold(0.0, Real::max);
             (df, dt)
         };
-        let tiny = at(1e-9);
-        prop_assert!(tiny.feet[which].norm() <= 1e-6 * fs, "leaving foot {:e}, scale {fs:e}", tiny.feet[which].norm());
-        let (df, dt) = diff(&tiny, &zero);
-        prop_assert!(df <= 1e-6 * fs && dt <= 1e-6 * ts, "force step {df:e}, torque step {dt:e}");
-        let (df3, _) = diff(&at(1e-3), &zero);
-        prop_assert!(df <= df3 + 1e-12 * fs, "not shrinking: {df:e} at 1e-9, {df3:e} at 1e-3");
+        let nano = at(1e-9);
+        let pico = at(1e-12);
+        prop_assert!(
+            pico.feet[which].norm() <= 1e-2 * nano.feet[which].norm() + 1e-10 * fs,
+            "leaving foot {:e} at 1e-12, {:e} at 1e-9, scale {fs:e}",
+            pico.feet[which].norm(),
+            nano.feet[which].norm()
+        );
+        let (df, dt) = diff(&pico, &zero);
+        let (df9, dt9) = diff(&nano, &zero);
+        prop_assert!(
+            df <= 1e-2 * df9 + 1e-10 * fs && dt <= 1e-2 * dt9 + 1e-10 * ts,
+            "force step {df:e} (at 1e-9: {df9:e}), torque step {dt:e} (at 1e-9: {dt9:e}), scale {fs:e}"
+        );
         // Near weight 1: the penalised branch meets the unweighted one.
         let mut full = base;
         full.load = [1.0; 3];
         let one = tick(&model, &full.state(&model)).0;
-        full.load[which] = 1.0 - 1e-9;
+        full.load[which] = 1.0 - 1e-12;
         let near = tick(&model, &full.state(&model)).0;
+        full.load[which] = 1.0 - 1e-9;
+        let far = tick(&model, &full.state(&model)).0;
         let (df, dt) = diff(&near, &one);
-        prop_assert!(df <= 1e-6 * fs && dt <= 1e-6 * ts, "near 1: force step {df:e}, torque step {dt:e}");
+        let (df9, dt9) = diff(&far, &one);
+        prop_assert!(
+            df <= 1e-2 * df9 + 1e-10 * fs && dt <= 1e-2 * dt9 + 1e-10 * ts,
+            "near 1: force step {df:e} (at 1e-9: {df9:e}), torque step {dt:e} (at 1e-9: {dt9:e})"
+        );
     }
 
     /// The weighted rules are optimal (KKT, independently of the closed
