@@ -503,6 +503,34 @@ mod stability_group {
         assert!(plain.iter().all(|s| s.stability.is_none()));
     }
 
+    /// Both optional groups at once (a turning run with contacts): the
+    /// stability group, then the heading last; read back bit for bit.
+    #[test]
+    fn round_trips_with_the_heading_after_the_group() {
+        let samples: Vec<Sample> = with_stability()
+            .into_iter()
+            .enumerate()
+            .map(|(k, s)| Sample {
+                heading: 0.02 * k as f64 - 0.7,
+                ..s
+            })
+            .collect();
+        let mut w = CsvWriter::with_groups(Vec::new(), true, true).unwrap();
+        for s in &samples {
+            w.write(s).unwrap();
+        }
+        let text = String::from_utf8(w.finish().unwrap()).unwrap();
+        let mut names = columns();
+        names.extend(stability_columns());
+        names.push(tripod_record::HEADING_COLUMN.to_string());
+        assert_eq!(text.lines().next().unwrap(), names.join(","));
+        let back = read_csv("both.csv", text.as_bytes()).unwrap();
+        assert_eq!(back, samples);
+        for (a, b) in samples.iter().zip(&back) {
+            assert_eq!(a.heading.to_bits(), b.heading.to_bits());
+        }
+    }
+
     fn written() -> String {
         let mut w = CsvWriter::with_stability(Vec::new()).unwrap();
         for s in &with_stability() {
