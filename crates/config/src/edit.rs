@@ -223,7 +223,7 @@ impl Document {
 
     /// The config with each key set to its value (a number, or a string
     /// such as `legs[1].branch = "positive"`), validated again as a whole;
-    /// [`Document::with_numbers`] for numbers and strings.
+    /// [`Document::with_numbers`] is this with numbers only.
     pub fn with_values(&self, edits: &[(&KeyPath, EditValue)]) -> Result<RobotConfig, EditError> {
         let mut table = self.table.clone();
         for (key, v) in edits {
@@ -306,25 +306,11 @@ impl Document {
     /// integer stays an integer when the number is whole. The edited
     /// config's [`RobotConfig::source`] is `<SOURCE, edited>`.
     pub fn with_numbers(&self, edits: &[(&KeyPath, Real)]) -> Result<RobotConfig, EditError> {
-        let mut table = self.table.clone();
-        for (key, x) in edits {
-            set(&mut table, &key.path, *x).map_err(|message| EditError::Key {
-                key: key.text.clone(),
-                message,
-            })?;
-        }
-        let text = toml::to_string(&table).map_err(|e| EditError::Key {
-            key: edits
-                .iter()
-                .map(|(k, _)| k.text.as_str())
-                .collect::<Vec<_>>()
-                .join(", "),
-            message: format!("the edited document cannot be written as TOML: {e}"),
-        })?;
-        Ok(crate::parse_named(
-            &format!("<{}, edited>", self.source),
-            &text,
-        )?)
+        let values: Vec<(&KeyPath, EditValue)> = edits
+            .iter()
+            .map(|(k, x)| (*k, EditValue::Number(*x)))
+            .collect();
+        self.with_values(&values)
     }
 }
 
