@@ -134,17 +134,72 @@ pub(crate) const GRID_BOLD: RGBColor = RGBColor(215, 215, 215);
 pub(crate) const GREY: RGBColor = RGBColor(150, 150, 150);
 pub(crate) const DARK: RGBColor = RGBColor(60, 60, 60);
 
-/// A tick label: up to three significant digits, no trailing zeros.
-pub(crate) fn fmt_tick(v: f64) -> String {
-    if v.abs() < 1e-12 {
-        return "0".into();
+/// The tick labels of one axis: plotters' own tick values for the axis
+/// range and label count, written with as many decimals as the tick step
+/// needs (steps are 1, 2 or 5 times a power of ten, so `-floor(log10 step)`
+/// decimals tell neighbouring ticks apart however narrow the range), no
+/// trailing zeros. `scale` multiplies the value before it is written (1e3:
+/// metres labelled in mm).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Ticks {
+    /// The label count asked of plotters (`x_labels`/`y_labels`).
+    pub n: usize,
+    scale: f64,
+    /// The tick step in label units; 0 when there is one tick or none.
+    step: f64,
+    dec: usize,
+}
+
+impl Ticks {
+    pub(crate) fn new(range: (f64, f64), n: usize, scale: f64) -> Self {
+        use plotters::coord::ranged1d::Ranged;
+        let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+        let step = if lo.is_finite() && hi.is_finite() {
+            let pts = plotters::coord::types::RangedCoordf64::from(lo..hi).key_points(n);
+            pts.windows(2)
+                .map(|w| (w[1] - w[0]).abs())
+                .fold(f64::INFINITY, f64::min)
+        } else {
+            f64::INFINITY
+        };
+        let step = if step.is_finite() {
+            step * scale.abs()
+        } else {
+            0.0
+        };
+        // The step is 1, 2 or 5 x 10^k up to rounding: nudge before the floor.
+        let dec = if step > 0.0 {
+            (-(step.log10() + 1e-9).floor()).clamp(0.0, 15.0) as usize
+        } else {
+            3
+        };
+        Ticks {
+            n,
+            scale,
+            step,
+            dec,
+        }
     }
-    let dec = (2 - v.abs().log10().floor() as i32).clamp(0, 8) as usize;
-    let s = format!("{v:.dec$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
+
+    /// The label of tick value `v` (axis units).
+    pub(crate) fn label(&self, v: f64) -> String {
+        let v = v * self.scale;
+        if v.abs() < 1e-6 * self.step || v.abs() < 1e-300 {
+            return "0".into();
+        }
+        // One tick (no step): three significant digits.
+        let dec = if self.step > 0.0 {
+            self.dec
+        } else {
+            (2 - v.abs().log10().floor() as i32).clamp(0, 8) as usize
+        };
+        let s = format!("{v:.dec$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        };
+        if s == "-0" { "0".into() } else { s }
     }
 }
 
@@ -295,6 +350,7 @@ pub(crate) fn time_panel<DB: DrawingBackend>(
         .x_label_area_size(40)
         .y_label_area_size(78)
         .build_cartesian_2d(p.t.0..p.t.1, lo..hi))?;
+    let (xt, yt) = (Ticks::new(p.t, 13, 1.0), Ticks::new((lo, hi), 7, 1.0));
     e(chart.draw_series(
         p.shade
             .iter()
@@ -309,10 +365,10 @@ pub(crate) fn time_panel<DB: DrawingBackend>(
         .light_line_style(GRID_LIGHT.stroke_width(1))
         .bold_line_style(GRID_BOLD.stroke_width(1))
         .max_light_lines(1)
-        .x_labels(13)
-        .y_labels(7)
-        .x_label_formatter(&|v| fmt_tick(*v))
-        .y_label_formatter(&|v| fmt_tick(*v))
+        .x_labels(xt.n)
+        .y_labels(yt.n)
+        .x_label_formatter(&|v| xt.label(*v))
+        .y_label_formatter(&|v| yt.label(*v))
         .draw())?;
     for &m in p.marks {
         e(chart.draw_series(LineSeries::new(
@@ -389,6 +445,8 @@ pub(crate) fn equal_chart<'a, DB: DrawingBackend>(
     let (w, h) = e(build(x, y))?.plotting_area().dim_in_pixel();
     let (x, y) = equalise(w, h, x, y);
     let mut chart = e(build(x, y))?;
+    // plotters' default label count, 11, kept.
+    let (xt, yt) = (Ticks::new(x, 11, 1e3), Ticks::new(y, 11, 1e3));
     e(chart
         .configure_mesh()
         .x_desc(x_desc)
@@ -398,8 +456,10 @@ pub(crate) fn equal_chart<'a, DB: DrawingBackend>(
         .light_line_style(GRID_LIGHT.stroke_width(1))
         .bold_line_style(GRID_BOLD.stroke_width(1))
         .max_light_lines(1)
-        .x_label_formatter(&|v| fmt_tick(*v * 1e3))
-        .y_label_formatter(&|v| fmt_tick(*v * 1e3))
+        .x_labels(xt.n)
+        .y_labels(yt.n)
+        .x_label_formatter(&|v| xt.label(*v))
+        .y_label_formatter(&|v| yt.label(*v))
         .draw())?;
     Ok(chart)
 }
@@ -483,4 +543,75 @@ pub(crate) fn draw_outline<DB: DrawingBackend>(
         ))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use plotters::coord::ranged1d::Ranged;
+    use proptest::prelude::*;
+
+    /// The labels plotters draws on an axis over `range` with `n` labels.
+    fn labels(range: (f64, f64), n: usize, scale: f64) -> Vec<String> {
+        let t = Ticks::new(range, n, scale);
+        plotters::coord::types::RangedCoordf64::from(range.0..range.1)
+            .key_points(n)
+            .into_iter()
+            .map(|v| t.label(v))
+            .collect()
+    }
+
+    // What broke: foot 3's slip-margin panel of the stability picture (a
+    // margin that varies by a few mN around 5.94 N) labelled every tick
+    // "5.94".
+    #[test]
+    fn a_narrow_range_labels_every_tick_differently() {
+        let got = labels(padded_range(&[5.9372, 5.9441]), 7, 1.0);
+        assert_eq!(got, ["5.938", "5.94", "5.942", "5.944"]);
+    }
+
+    #[test]
+    fn wide_ranges_keep_short_labels() {
+        assert_eq!(
+            labels((-0.3, 6.3), 13, 1.0),
+            [
+                "0", "0.5", "1", "1.5", "2", "2.5", "3", "3.5", "4", "4.5", "5", "5.5", "6"
+            ]
+        );
+        assert_eq!(
+            labels((-0.05, 0.2), 11, 1e3),
+            ["-50", "0", "50", "100", "150", "200"]
+        );
+        assert_eq!(
+            labels((-1234.0, 5678.0), 7, 1.0),
+            ["-1000", "0", "1000", "2000", "3000", "4000", "5000"]
+        );
+    }
+
+    proptest! {
+        // Neighbouring labels differ and each reads back within half a
+        // step of its tick, for centres and spans over many decades.
+        #[test]
+        fn labels_differ_and_read_back(
+            centre in -1e4f64..1e4,
+            rel in -9.0f64..3.0,
+            n in 2usize..15,
+            scale in prop::sample::select(vec![1.0, 1e3]),
+        ) {
+            let span = 10f64.powf(rel) * centre.abs().max(1e-3);
+            let range = (centre - span / 2.0, centre + span / 2.0);
+            let pts = plotters::coord::types::RangedCoordf64::from(range.0..range.1).key_points(n);
+            let got = labels(range, n, scale);
+            for w in got.windows(2) {
+                prop_assert_ne!(&w[0], &w[1]);
+            }
+            if pts.len() > 1 {
+                let step = (pts[1] - pts[0]) * scale;
+                for (v, s) in pts.iter().zip(&got) {
+                    let back: f64 = s.parse().unwrap();
+                    prop_assert!((back - v * scale).abs() <= 0.5 * step * (1.0 + 1e-9), "{s} for {v}");
+                }
+            }
+        }
+    }
 }

@@ -40,6 +40,7 @@ impl Picture for GaitDiagram<'_> {
             .x_label_area_size(40)
             .y_label_area_size(78)
             .build_cartesian_2d(t0..t1, 0.0..3.35))?;
+        let xt = Ticks::new((t0, t1), 13, 1.0);
         e(chart
             .configure_mesh()
             .x_desc("time (s)")
@@ -50,8 +51,8 @@ impl Picture for GaitDiagram<'_> {
             .light_line_style(GRID_LIGHT.stroke_width(1))
             .bold_line_style(GRID_BOLD.stroke_width(1))
             .max_light_lines(1)
-            .x_labels(13)
-            .x_label_formatter(&|v| fmt_tick(*v))
+            .x_labels(xt.n)
+            .x_label_formatter(&|v| xt.label(*v))
             .draw())?;
         for &m in &self.marks {
             e(chart.draw_series(LineSeries::new([(m, 0.0), (m, 3.35)], GREY.stroke_width(1))))?;

@@ -97,6 +97,7 @@ impl Picture for TorqueSpeed<'_> {
                 .x_label_area_size(40)
                 .y_label_area_size(78)
                 .build_cartesian_2d(-xr..xr, -yr..yr))?;
+            let (xt, yt) = (Ticks::new((-xr, xr), 9, 1.0), Ticks::new((-yr, yr), 7, 1.0));
             let outline = envelope_outline(&m, 200);
             e(chart.draw_series(std::iter::once(Polygon::new(
                 outline.clone(),
@@ -111,10 +112,10 @@ impl Picture for TorqueSpeed<'_> {
                 .light_line_style(GRID_LIGHT.stroke_width(1))
                 .bold_line_style(GRID_BOLD.stroke_width(1))
                 .max_light_lines(1)
-                .x_labels(9)
-                .y_labels(7)
-                .x_label_formatter(&|v| fmt_tick(*v))
-                .y_label_formatter(&|v| fmt_tick(*v))
+                .x_labels(xt.n)
+                .y_labels(yt.n)
+                .x_label_formatter(&|v| xt.label(*v))
+                .y_label_formatter(&|v| yt.label(*v))
                 .draw())?;
             for axis in [[(-xr, 0.0), (xr, 0.0)], [(0.0, -yr), (0.0, yr)]] {
                 e(chart.draw_series(LineSeries::new(axis, GREY.stroke_width(1))))?;
