@@ -154,7 +154,8 @@ pub struct ComponentsJson {
     pub coriolis: MinMaxRms,
     /// Gravity.
     pub gravity: MinMaxRms,
-    /// Body acceleration.
+    /// Due to the trunk's motion: its acceleration and, on a turning
+    /// trunk, its yaw rate terms (docs/dynamics.md, "Which part").
     pub body: MinMaxRms,
     /// Foot reactions.
     pub foot: MinMaxRms,

@@ -521,7 +521,7 @@ pub(crate) fn report(page: &Page<'_>) -> String {
     img(
         &mut out,
         &page.dynamic,
-        "inertial, Coriolis and body-acceleration torques",
+        "inertial, Coriolis and trunk-motion (body) torques",
         "fig-dynamic",
     );
     out.push_str(r#"<h2 id="joints">Joint angles, speeds and accelerations</h2>"#);

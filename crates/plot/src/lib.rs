@@ -7,8 +7,8 @@
 //!
 //! | file | what it shows |
 //! |---|---|
-//! | `figure3.png`, `figure3.svg` | the paper's Figure 3: per leg and joint, the inertial (M), Coriolis (H), gravity (G), body-acceleration and foot-reaction parts of the torque and the total, swing phases shaded |
-//! | `figure3-dynamic.png`, `.svg` | Figure 3's small parts magnified (µN·m): inertial, Coriolis and body-acceleration torques, which gravity and the foot reactions dwarf |
+//! | `figure3.png`, `figure3.svg` | the paper's Figure 3: per leg and joint, the inertial (M), Coriolis (H), gravity (G), trunk-motion (body) and foot-reaction parts of the torque and the total, swing phases shaded |
+//! | `figure3-dynamic.png`, `.svg` | Figure 3's small parts magnified (µN·m): inertial, Coriolis and trunk-motion (body) torques, which gravity and the foot reactions dwarf |
 //! | `joints.png`, `joints.svg` | joint angles, speeds and accelerations per leg, swing phases shaded |
 //! | `gait.png`, `gait.svg` | the gait diagram: which leg swings when |
 //! | `paths.png`, `paths.svg` | the body's and every foot's path on the wall, world frame, equal axis scales |

@@ -104,7 +104,7 @@ pub const COMPONENTS: [Component; 6] = [
     },
     Component {
         column: "body",
-        label: "body acceleration",
+        label: "body (trunk motion)",
         of: |p| p.body,
         stats: |j| &j.body,
     },

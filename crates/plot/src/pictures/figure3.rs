@@ -88,7 +88,7 @@ pub(crate) fn figure3(run: &Run, made: &Made) -> Result<Rendered, Error> {
 }
 
 /// Figure 3's small parts alone, magnified: inertial, Coriolis and
-/// body-acceleration torques, which the gravity and foot parts dwarf.
+/// trunk-motion (`body`) torques, which the gravity and foot parts dwarf.
 pub(crate) fn dynamic_parts(run: &Run, made: &Made) -> Result<Rendered, Error> {
     render(
         "figure3-dynamic",
@@ -98,7 +98,7 @@ pub(crate) fn dynamic_parts(run: &Run, made: &Made) -> Result<Rendered, Error> {
             shade: shades(run),
             marks: run.stage_changes(),
             parts: &[0, 1, 3],
-            title: "The small parts of Figure 3, magnified: inertial (M), Coriolis (H) and body-acceleration torques",
+            title: "The small parts of Figure 3, magnified: inertial (M), Coriolis (H) and trunk-motion (body) torques",
             unit: ("µN·m", 1e6),
         },
     )

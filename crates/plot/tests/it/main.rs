@@ -539,3 +539,25 @@ fn every_title_names_the_config_gait_model_and_reaction_rule() {
     let html = String::from_utf8(b[13].bytes.clone()).unwrap();
     assert!(html.contains("none foot reactions"));
 }
+
+// What broke: the `body` part carries the turning trunk's rate terms too
+// (docs/dynamics.md, "Which part") but its legend still read "body
+// acceleration".
+#[test]
+fn the_body_part_is_labelled_trunk_motion_everywhere() {
+    let dir = written();
+    for name in FILE_NAMES
+        .iter()
+        .filter(|n| n.ends_with(".svg") || n.ends_with(".html"))
+    {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(
+            !text.contains("body acceleration") && !text.contains("body-acceleration"),
+            "{name} still calls the body part body acceleration"
+        );
+    }
+    for name in ["figure3.svg", "figure3-dynamic.svg", "report.html"] {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(text.contains("body (trunk motion)"), "{name}");
+    }
+}
