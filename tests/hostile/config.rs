@@ -411,3 +411,95 @@ pub(crate) fn bad_transfer_times_are_exit_3_naming_the_key() {
     let ok = d.join("transfer-ok-0.toml").display().to_string();
     assert!(run(&["check".to_string(), ok]).unwrap().is_ok());
 }
+
+/// An `[optimize] vary` entry the config does not take (an unknown key, an
+/// element past the array's end, a choice the key does not allow, a word
+/// for a number, a key varied twice) is exit 3 naming the file, the line
+/// and `optimize.vary[i]` (1-based), not `--vary`; the same entry given as
+/// `--vary` stays a usage error (exit 2) naming the flag.
+#[test]
+pub(crate) fn a_bad_optimize_vary_entry_names_the_file_line_and_entry() {
+    let d = scratch();
+    for (k, (entry, want)) in [
+        ("nosuch=0..1", "unknown field `nosuch`"),
+        ("legs[7].foot[1]=0..1", "`legs[7]` does not exist"),
+        ("gait.mode=paper,bogus", "unknown variant `bogus`"),
+        ("trunk.side=a,b", "is a number, not a string"),
+        ("gait.stroke=0.01..0.02", "`gait.stroke` is varied twice"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let text = format!(
+            "{}\n[optimize]\nobjective = \"peak-torque\"\nvary = [\n  \"gait.stroke=0.02..0.03\",\n  \"{entry}\",\n]\n",
+            tripod_config::PAPER_ROBOT_TOML
+        );
+        // The entry's line: the config, a blank line, the section, the
+        // objective, `vary = [`, the first entry, then this one.
+        let line = tripod_config::PAPER_ROBOT_TOML.lines().count() + 6;
+        let name = format!("vary-{k}.toml");
+        std::fs::write(d.join(&name), &text).unwrap();
+        let args = |extra: &[&str]| -> Vec<String> {
+            ["optimize", name.as_str(), "-o", "vary-out"]
+                .iter()
+                .chain(extra)
+                .map(|s| s.to_string())
+                .collect()
+        };
+        let e = run(&args(&[])).unwrap().unwrap_err();
+        assert_eq!(e.exit_code(), 3, "{entry}: {e}");
+        let m = e.message();
+        assert!(
+            m.contains(&format!("{name}:{line}:")) && m.contains("optimize.vary[2]: "),
+            "{entry}: {m}"
+        );
+        assert!(m.contains(want) && !m.contains("--vary"), "{entry}: {m}");
+        // From the command line: the flag, exit 2 (twice: both flags).
+        let flags: Vec<&str> = if entry.starts_with("gait.stroke") {
+            vec!["--vary", "gait.stroke=0.02..0.03", "--vary", entry]
+        } else {
+            vec!["--vary", entry]
+        };
+        let e = run(&args(&flags)).unwrap().unwrap_err();
+        assert_eq!(e.exit_code(), 2, "{entry}: {e}");
+        let m = e.message();
+        assert!(m.contains("--vary") && m.contains(want), "{entry}: {m}");
+        assert!(!m.contains("optimize.vary"), "{entry}: {m}");
+    }
+    // The whole list: too many combinations of choices (9 x 8 = 72) names
+    // `optimize.vary` at its first entry; a box with no feasible design
+    // says whose bounds.
+    let first = tripod_config::PAPER_ROBOT_TOML.lines().count() + 5;
+    for (entries, code, want) in [
+        (
+            "\"gait.stroke=0.01,0.02,0.03,0.04,0.05,0.06,0.07,0.08,0.09\", \"link2.length=0.05,0.051,0.052,0.053,0.054,0.055,0.056,0.057\"",
+            3,
+            format!(":{first}:"),
+        ),
+        (
+            "\"gait.stroke=0.3..0.4\"",
+            4,
+            "within the bounds of optimize.vary: ".into(),
+        ),
+    ] {
+        let text = format!(
+            "{}\n[optimize]\nobjective = \"peak-torque\"\nevaluations = 2\nvary = [{entries}]\n",
+            tripod_config::PAPER_ROBOT_TOML
+        );
+        std::fs::write(d.join("vary-all.toml"), &text).unwrap();
+        let args: Vec<String> = ["optimize", "vary-all.toml", "-o", "vary-out"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let e = run(&args).unwrap().unwrap_err();
+        assert_eq!(e.exit_code(), code, "{entries}: {e}");
+        let m = e.message();
+        assert!(m.contains(&want) && !m.contains("--vary"), "{entries}: {m}");
+        if code == 3 {
+            assert!(
+                m.contains("optimize.vary: the choices make 72 combinations"),
+                "{m}"
+            );
+        }
+    }
+}

@@ -349,14 +349,18 @@ pub fn option_text(v: &EditValue) -> String {
 }
 
 /// Checks every varied key against the document: it must exist (or be an
-/// optional key of a table that does) and take the values given.
-pub fn check_keys(doc: &Document, vary: &[Vary]) -> Result<(), AppError> {
+/// optional key of a table that does) and take the values given. Fails
+/// with the 0-based index of the offending entry and a `--vary` error (the
+/// caller names the config's `optimize.vary[i]` when the entry came from
+/// there).
+pub fn check_keys(doc: &Document, vary: &[Vary]) -> Result<(), (usize, AppError)> {
     for (k, v) in vary.iter().enumerate() {
         if vary[..k].iter().any(|w| w.key() == v.key()) {
-            return Err(vary_err(format!("`{}` is varied twice", v.key())));
+            return Err((k, vary_err(format!("`{}` is varied twice", v.key()))));
         }
     }
-    for v in vary {
+    for (k, v) in vary.iter().enumerate() {
+        let fail = |e| Err((k, e));
         let probes: Vec<EditValue> = match v {
             Vary::Range { lower, .. } => vec![EditValue::Number(*lower)],
             Vary::Choice { options, .. } => options.clone(),
@@ -364,10 +368,10 @@ pub fn check_keys(doc: &Document, vary: &[Vary]) -> Result<(), AppError> {
         for p in probes {
             match doc.with_values(&[(v.key(), p.clone())]) {
                 Err(EditError::Key { message, .. }) => {
-                    return Err(vary_err(format!("`{}`: {message}", v.key())));
+                    return fail(vary_err(format!("`{}`: {message}", v.key())));
                 }
                 Err(EditError::Config(e @ tripod_config::Error::Parse { .. })) => {
-                    return Err(vary_err(format!(
+                    return fail(vary_err(format!(
                         "`{}` = {}: the config does not take it: {}",
                         v.key(),
                         option_text(&p),

@@ -218,12 +218,19 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
             ),
         ));
     }
-    check_keys(&doc, &vary)?;
+    // An entry of the config's `vary` is named by its key and line there.
+    let vary_context = |k: usize, e: AppError| match section.vary.get(k) {
+        Some((_, at)) if args.vary.is_empty() => {
+            in_config(e, format!("optimize.vary[{}]", k + 1), *at)
+        }
+        _ => e,
+    };
+    check_keys(&doc, &vary).map_err(|(k, e)| vary_context(k, e))?;
 
     // The problem: ranges in order, then choices.
     let mut problem = Problem::new();
     let mut starts = Vec::new();
-    for v in &vary {
+    for (k, v) in vary.iter().enumerate() {
         match v {
             Vary::Range { key, lower, upper } => {
                 let before = doc.number_at(key);
@@ -233,25 +240,29 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
                 starts.push((before, start));
                 problem = problem
                     .variable_from(key.as_str(), *lower, *upper, start)
-                    .map_err(|e| arg("--vary", e.to_string()))?;
+                    .map_err(|e| vary_context(k, arg("--vary", e.to_string())))?;
             }
             Vary::Choice { key, options } => {
                 let names: Vec<String> = options.iter().map(option_text).collect();
                 let refs: Vec<&str> = names.iter().map(String::as_str).collect();
                 problem = problem
                     .choice(key.as_str(), &refs)
-                    .map_err(|e| arg("--vary", e.to_string()))?;
+                    .map_err(|e| vary_context(k, arg("--vary", e.to_string())))?;
             }
         }
     }
     if problem.combinations() > MAX_CHOICE_COMBINATIONS {
-        return Err(arg(
+        let e = arg(
             "--vary",
             format!(
                 "the choices make {} combinations, each searched on its own (allowed: up to {MAX_CHOICE_COMBINATIONS})",
                 problem.combinations()
             ),
-        ));
+        );
+        return Err(match section.vary.first() {
+            Some((_, at)) if args.vary.is_empty() => in_config(e, "optimize.vary".into(), *at),
+            _ => e,
+        });
     }
     // Fail on an unusable output folder before the work.
     let folder = RunFolder::open(&args.out, &FILES)?;
@@ -296,7 +307,14 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
     }
     let solution = solved.map_err(|e| AppError::NoFeasibleDesign {
         config: base.source.clone(),
-        message: format!("within the bounds of --vary: {e}"),
+        message: format!(
+            "within the bounds of {}: {e}",
+            if args.vary.is_empty() {
+                "optimize.vary"
+            } else {
+                "--vary"
+            }
+        ),
     })?;
 
     // The optimised config: the original text edited, comments kept, its
