@@ -40,6 +40,8 @@ impl Default for ControlsOptions {
 /// feed-forward torque: the rigid-body model's total with the foot forces
 /// as computed), `force_{x,y}_N` (the wall's force on the foot, world
 /// frame) and `foot_{x,y}_m` (the foot on the wall, world frame).
+///
+/// A run whose trunk turns adds [`HEADING_COLUMNS`] at the end.
 pub fn controls_header() -> String {
     let mut h = String::from(
         "t_s,body_x_m,body_y_m,body_z_m,body_vx_m_s,body_vy_m_s,body_ax_m_s2,body_ay_m_s2",
@@ -55,10 +57,26 @@ pub fn controls_header() -> String {
     h
 }
 
+/// The trunk's yaw columns, last in the header of a run whose trunk turns
+/// (a config whose `[path]` heading is not `fixed`, `tripod_gait::Gait::
+/// turns`): the yaw `psi` about the wall normal (counterclockwise seen from
+/// outside the wall, 0 = body axes along the world's), rad, its rate,
+/// rad/s, and its acceleration, rad/s^2. Without them a replay of a
+/// turning run would hold the trunk at yaw 0. A run whose trunk cannot
+/// turn (the paper's robot) has none, so its export is the same bytes as
+/// before they existed; the rule is that of `simulation.csv`'s
+/// `heading_rad` column.
+pub const HEADING_COLUMNS: [&str; 3] = [
+    "body_heading_rad",
+    "body_heading_rate_rad_s",
+    "body_heading_acc_rad_s2",
+];
+
 /// The motion of `cfg` (its gait mode, its torque model and reaction rule)
 /// sampled at `opts.rate` Hz by [`tripod_sim::tick`], as CSV text: the
-/// header [`controls_header`], then one row per sample, every number the
-/// shortest decimal that reads back to the same `f64`.
+/// header [`controls_header`] (and [`HEADING_COLUMNS`] when the trunk
+/// turns), then one row per sample, every number the shortest decimal that
+/// reads back to the same `f64`.
 ///
 /// Fails on an option out of range ([`Error::Option`]), a run of more
 /// than [`MAX_CONTROL_SAMPLES`] samples ([`Error::TooLong`]), or a motion
@@ -99,7 +117,14 @@ pub fn controls(cfg: &RobotConfig, opts: &ControlsOptions) -> Result<String, Err
     }
     let mut data = TickData::new();
     let mut s = Tick::default();
+    let turns = ctrl.gait().turns();
     let mut out = controls_header();
+    if turns {
+        for c in HEADING_COLUMNS {
+            out.push(',');
+            out.push_str(c);
+        }
+    }
     out.push('\n');
     for k in 0..n {
         tick(&ctrl, &mut data, ctrl.tick_time(k, opts.rate), &mut s)?;
@@ -140,6 +165,12 @@ pub fn controls(cfg: &RobotConfig, opts: &ControlsOptions) -> Result<String, Err
                 l.foot_world.x,
                 l.foot_world.y,
             ] {
+                out.push(',');
+                out.push_str(&num(v));
+            }
+        }
+        if turns {
+            for v in [g.heading, g.heading_rate, g.heading_acc] {
                 out.push(',');
                 out.push_str(&num(v));
             }

@@ -32,7 +32,9 @@ mod mjcf;
 mod urdf;
 pub mod xml;
 
-pub use controls::{ControlsOptions, MAX_CONTROL_SAMPLES, controls, controls_header};
+pub use controls::{
+    ControlsOptions, HEADING_COLUMNS, MAX_CONTROL_SAMPLES, controls, controls_header,
+};
 pub use mjcf::{
     FOOT_PIVOT_MASS, FOOT_RADIUS, HOLDING_FACTOR, MjcfOptions, WELD_SOLIMP, WELD_SOLREF,
     default_holding_force, foot_pivot_inertia, mjcf, robot_mass,

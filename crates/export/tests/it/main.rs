@@ -7,8 +7,8 @@ use proptest::prelude::*;
 use roxmltree::Document;
 use tripod_config::RobotConfig;
 use tripod_export::{
-    ControlsOptions, MjcfOptions, UrdfOptions, controls, controls_header, default_holding_force,
-    mjcf, robot_mass, urdf,
+    ControlsOptions, HEADING_COLUMNS, MjcfOptions, UrdfOptions, controls, controls_header,
+    default_holding_force, mjcf, robot_mass, urdf,
 };
 use tripod_sim::{Controller, Tick, TickData, tick};
 
@@ -320,4 +320,51 @@ fn the_controls_are_the_control_ticks_samples() {
             assert_eq!(adhere == 1.0, l.phase == tripod_gait::Phase::Support);
         }
     }
+}
+
+/// A path that turns the trunk (the 90-degree arc): the control sequence
+/// ends with the heading, its rate and acceleration, read back equal to the
+/// gait's at every row; the paper's robot, whose trunk cannot turn, has
+/// none of them (its export is the same bytes as before they existed).
+#[test]
+fn a_turning_trunks_controls_carry_its_heading() {
+    let text = include_str!("../../../../configs/hazra-hui-arc90.toml");
+    let cfg = tripod_config::parse("hazra-hui-arc90.toml", text).unwrap();
+    let opts = ControlsOptions {
+        rate: 50.0,
+        cycles: 2,
+    };
+    let csv = controls(&cfg, &opts).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let base = controls_header();
+    let n = base.split(',').count();
+    assert_eq!(header[..n].join(","), base);
+    assert_eq!(header[n..], HEADING_COLUMNS);
+    let c = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 2).unwrap();
+    let mut data = TickData::new();
+    let mut s = Tick::default();
+    let mut rows = 0;
+    let mut turned: f64 = 0.0;
+    for (k, line) in lines.enumerate() {
+        let row: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(row.len(), header.len());
+        tick(&c, &mut data, c.tick_time(k, 50.0), &mut s).unwrap();
+        assert_eq!(row[0], s.gait.t);
+        assert_eq!(
+            row[n..],
+            [s.gait.heading, s.gait.heading_rate, s.gait.heading_acc],
+            "row {k}"
+        );
+        turned = turned.max(row[n].abs());
+        rows += 1;
+    }
+    assert_eq!(rows, 601, "12 s at 50 Hz and the end");
+    // Two of the arc's ten strokes: 18 degrees.
+    assert!(turned > 0.3, "the trunk turned {turned} rad");
+
+    let paper = controls(&paper(), &opts).unwrap();
+    let first = paper.lines().next().unwrap();
+    assert_eq!(first, controls_header());
+    assert!(!first.contains("heading"));
 }
