@@ -350,17 +350,24 @@ pub fn option_text(v: &EditValue) -> String {
 
 /// Checks every varied key against the document: it must exist (or be an
 /// optional key of a table that does) and take the values given. Fails
-/// with the 0-based index of the offending entry and a `--vary` error (the
-/// caller names the config's `optimize.vary[i]` when the entry came from
-/// there).
-pub fn check_keys(doc: &Document, vary: &[Vary]) -> Result<(), (usize, AppError)> {
+/// with a `--vary` error passed through `context` with the 0-based index
+/// of the offending entry (the caller names the config's `optimize.vary[i]`
+/// when the entry came from there).
+pub fn check_keys(
+    doc: &Document,
+    vary: &[Vary],
+    context: impl Fn(usize, AppError) -> AppError,
+) -> Result<(), AppError> {
     for (k, v) in vary.iter().enumerate() {
         if vary[..k].iter().any(|w| w.key() == v.key()) {
-            return Err((k, vary_err(format!("`{}` is varied twice", v.key()))));
+            return Err(context(
+                k,
+                vary_err(format!("`{}` is varied twice", v.key())),
+            ));
         }
     }
     for (k, v) in vary.iter().enumerate() {
-        let fail = |e| Err((k, e));
+        let fail = |e| Err(context(k, e));
         let probes: Vec<EditValue> = match v {
             Vary::Range { lower, .. } => vec![EditValue::Number(*lower)],
             Vary::Choice { options, .. } => options.clone(),

@@ -225,7 +225,7 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
         }
         _ => e,
     };
-    check_keys(&doc, &vary).map_err(|(k, e)| vary_context(k, e))?;
+    check_keys(&doc, &vary, vary_context)?;
 
     // The problem: ranges in order, then choices.
     let mut problem = Problem::new();
