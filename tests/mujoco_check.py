@@ -285,42 +285,126 @@ def simulate(m, rows, c, contacts, welds=True):
     return path_err, landing, ff_sum / (ff_sum + pd_sum), tilt
 
 
+MUJOCO_CONFIG = os.path.join(HERE, "..", "configs", "hazra-hui-mujoco.toml")
+TOL_WALL = 0.2          # mm: at 1.5x, every support foot within this of the wall (it sinks 0.04 mm)
+TOL_HOLD_PATH = 1.0     # mm: at 1.5x, the trunk's largest path error (as check 2)
+TOL_HOLD_TILT = 0.1     # deg: at 1.5x, the trunk's largest tilt out of the wall's plane
+OFF_TILT = 1.0          # deg: the robot "comes off" when the trunk has turned this far out of the plane
+TOL_INSTANT = 0.1       # s: MuJoCo's come-off instant within [0, this] after tripod's fall instant
+TIE = 0.01              # feet whose tripod requirement is within 1 % of the largest are tied
+
+
+def hold(m, rows, adhesion=True):
+    """Replay the controls with the welds off: each support foot held only by
+    its adhesion actuator and its contact; a swinging foot's contact is off
+    (tripod's swing foot exerts no force on the wall). Returns, per sample,
+    the time, the trunk's path error (mm) and tilt (deg), each support foot's
+    height above the wall (mm, nan while it swings) and contact count."""
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, m.key("start").id)
+    t_rows, dt = rows["t_s"], m.opt.timestep
+    steps = int(round(t_rows[-1] / dt))
+    names = [f"leg{i}_{n}" for i in (1, 2, 3) for n in ("hip", "knee")]
+    qadr = [m.joint(n).qposadr[0] for n in names]
+    vadr = [m.joint(n).dofadr[0] for n in names]
+    act = [m.actuator(n).id for n in names]
+    adh = [m.actuator(f"leg{i}_adhesion").id for i in (1, 2, 3)]
+    geoms = [m.geom(f"leg{i}_foot").id for i in (1, 2, 3)]
+    cols = lambda key, unit: [f"leg{i}_{key}{j}_{unit}" for i in (1, 2, 3) for j in (1, 2)]
+    q_cols, qd_cols, tau_cols = cols("q", "rad"), cols("qd", "rad_s"), cols("tau", "Nm")
+    trunk = m.body("trunk").id
+    log, was_on = [], [False] * 3
+    for k in range(steps + 1):
+        r = rows[min(int(round(d.time / (t_rows[1] - t_rows[0]))), len(rows) - 1)]
+        on = [r[f"leg{i}_adhere"] == 1 for i in (1, 2, 3)]
+        for i in range(3):
+            m.geom_contype[geoms[i]] = m.geom_conaffinity[geoms[i]] = 1 if on[i] else 0
+        if k == 0:
+            mujoco.mj_forward(m, d)
+        pd = KP * (np.array([r[n] for n in q_cols]) - d.qpos[qadr]) + KD * (np.array([r[n] for n in qd_cols]) - d.qvel[vadr])
+        d.ctrl[act] = np.array([r[n] for n in tau_cols]) + pd
+        d.ctrl[adh] = [1.0 if (o and adhesion) else 0.0 for o in on]
+        want = np.array([r["body_x_m"], r["body_y_m"], r["body_z_m"]])
+        n = [0, 0, 0]
+        for c in range(d.ncon):
+            for i in range(3):
+                if geoms[i] in d.contact[c].geom:
+                    n[i] += 1
+        log.append((d.time, 1000 * np.linalg.norm(d.xpos[trunk] - want),
+                    math.degrees(math.acos(min(1.0, d.xmat[trunk][8]))),
+                    [1000 * d.site(f"leg{i + 1}_foot").xpos[2] if on[i] else math.nan for i in range(3)],
+                    # -1: swinging, or landing this sample (its contact is made by the next step)
+                    [n[i] if on[i] and was_on[i] else -1 for i in range(3)]))
+        was_on = on
+        if k < steps:
+            mujoco.mj_step(m, d)
+    return log
+
+
 def check_holding_force():
-    """Check 3: MuJoCo's feet held by adhesion alone at 1.5x and 0.7x the
-    holding force tripod finds necessary for a foot like MuJoCo's."""
-    cups = os.path.join(HERE, "..", "configs", "hazra-hui-cups.toml")
-    text = open(cups).read()
-    cup = 'model = "suction-cup"\nradius = 0.01\nholding_force = 20.0\nmu = 0.5\n'
-    # MuJoCo's foot: a 3 mm sphere, friction 1, rolling coefficient 3 mm, no
-    # torsional friction (mjcf.rs); at 1 N of holding force the pad's tilt
-    # arm is moment_capacity / holding_force = 3 mm.
-    pad = 'model = "pad"\nholding_force = 1.0\nmu = 1.0\nmoment_capacity = 0.003\ntwist_capacity = 1e-9\n'
-    text = text.replace(cup, pad).replace("safety_factor = 1.5", "safety_factor = 1.0")
+    """Check 3 (issue 14): the feet held only by their adhesion at 1.5x and
+    0.7x the holding force tripod finds necessary (docs/mujoco.md)."""
+    import json
+    cfg = os.path.abspath(MUJOCO_CONFIG)
     with tempfile.TemporaryDirectory() as cwd:
-        cfg = os.path.join(cwd, "pad.toml")
-        open(cfg, "w").write(text)
-        import json
-        out = subprocess.run([TRIPOD, "check", cfg, "--format", "json", "--allow-falls"], cwd=cwd,
-                             capture_output=True, text=True)
-        if out.returncode != 0:
-            print(f"check 3: tripod check failed: {out.stderr.strip()}")
-            return
-        need = json.loads(out.stdout)["stability"]["smallest_holding_n"]
-        if need[0] is None:
-            print("check 3: tripod finds no holding force that holds the robot with MuJoCo's feet")
-            return
-        f = max(need)
+        report = json.loads(tripod("check", cfg, "--format", "json", cwd=cwd))["stability"]
+        need = max(report["smallest_holding_n"])
         tripod("export", "controls", cfg, "-o", "controls.csv", "--rate", "1000", cwd=cwd)
         rows = load_controls(os.path.join(cwd, "controls.csv"))
-        c = tomllib.load(open(cfg, "rb"))
+        # tripod's prediction at 0.7x: the config with that holding force on every foot.
+        low = open(cfg).read().replace("holding_force = 20.0", f"holding_force = {0.7 * need!r}")
+        open(os.path.join(cwd, "low.toml"), "w").write(low)
+        low_report = json.loads(tripod("check", "low.toml", "--format", "json", "--allow-falls", cwd=cwd))["stability"]
+        falls = [s for s in low_report["stages"] if s["fall"] is not None]
+        ok = bool(falls)
+        if not ok:
+            print("check 3: tripod predicts no fall at 0.7x: FAIL")
+            return False
+        fall = falls[0]
+        t_fall = float(fall["fall"].split("t = ")[1].split(" s")[0])
+        # Which feet tripod says are at their limit: the falling stage's
+        # support feet by their requirement at the full holding force.
+        req = {s["stage"]: s["required_holding_n"] for s in report["stages"]}[fall["stage"]]
+        top = max(v for v in req if v is not None)
+        tied = [i + 1 for i, v in enumerate(req) if v is not None and v >= (1 - TIE) * top]
+        print(f"check 3: tripod ({os.path.basename(cfg)}, safety factor {report['safety_factor']}): smallest holding force"
+              f" {need:.4f} N per foot; at 0.7x = {0.7 * need:.4f} N: {fall['fall']}")
         for factor in (1.5, 0.7):
             path = os.path.join(cwd, f"m{factor}.xml")
-            tripod("export", "mjcf", cfg, "-o", path, "--holding-force", f"{factor * f}", cwd=cwd)
-            m = mujoco.MjModel.from_xml_path(path)
-            err, _, _, tilt = simulate(m, rows, c, contacts=True, welds=False)
-            print(f"check 3: adhesion {factor}x tripod's {f:.4f} N = {factor * f:.4f} N per foot, no welds:"
-                  f" largest trunk path error {err:.3f} mm, support feet off the wall up to"
-                  f" {simulate.off_wall_mm:.3f} mm, trunk tilt at the end {tilt:.3f} deg")
+            tripod("export", "mjcf", cfg, "-o", path, "--holding-force", repr(factor * need), cwd=cwd)
+            log = hold(mujoco.MjModel.from_xml_path(path), rows)
+            if factor == 1.5:
+                err = max(l[1] for l in log)
+                tilt = max(l[2] for l in log)
+                wall = max(abs(z) for l in log for z in l[3] if not math.isnan(z))
+                lost = [(l[0], i + 1) for l in log for i in range(3) if l[4][i] == 0]
+                print(f"check 3: MuJoCo at 1.5x = {factor * need:.4f} N per foot, no welds: stays on: largest trunk path"
+                      f" error {err:.3f} mm (tolerance {TOL_HOLD_PATH}), tilt {tilt:.4f} deg (tolerance {TOL_HOLD_TILT}),"
+                      f" support feet within {wall:.3f} mm of the wall (tolerance {TOL_WALL}),"
+                      f" support samples without contact: {len(lost)}")
+                ok &= err < TOL_HOLD_PATH and tilt < TOL_HOLD_TILT and wall < TOL_WALL and not lost
+            else:
+                off = next((l for l in log if l[2] > OFF_TILT), None)
+                left = next(((l[0], i + 1) for l in log for i in range(3) if l[4][i] == 0), None)
+                before = max((l[1] for l in log if l[0] < t_fall), default=0.0)
+                if off is None or left is None:
+                    print(f"check 3: MuJoCo at 0.7x = {factor * need:.4f} N per foot does not come off: FAIL")
+                    ok = False
+                    continue
+                end = log[-1]
+                lost_at = {i + 1: next((l[0] for l in log if l[4][i] == 0), None) for i in range(3)}
+                lost_text = ", ".join(f"foot {i} at {t:.4f} s" for i, t in lost_at.items() if t is not None)
+                print(f"check 3: MuJoCo at 0.7x = {factor * need:.4f} N per foot, no welds: on the wall until"
+                      f" {t_fall:.3f} s (largest path error before it {before:.3f} mm); first support foot to lose its"
+                      f" contact: foot {left[1]} at {left[0]:.4f} s ({lost_text}); trunk tilted {OFF_TILT} deg at {off[0]:.4f} s;"
+                      f" at the end {end[1]:.0f} mm off its path")
+                print(f"check 3: tripod says foot {'/'.join(map(str, tied))} (tied within {100 * TIE:.0f} %:"
+                      f" {', '.join(f'{v:.6f}' for v in req if v is not None)} N) at {t_fall:.3f} s; MuJoCo: foot {left[1]}"
+                      f" at {left[0]:.4f} s, {left[0] - t_fall:+.4f} s (tolerance 0 to {TOL_INSTANT} s)")
+                ok &= before < TOL_HOLD_PATH and left[1] in tied and 0.0 <= left[0] - t_fall <= TOL_INSTANT
+                ok &= 0.0 <= off[0] - t_fall <= TOL_INSTANT
+    print(f"check 3: {'holds' if ok else 'FAILS'}")
+    return ok
 
 
 def main():
@@ -345,7 +429,7 @@ def main():
             print(f"forward ({label}): landing errors: " + ", ".join(f"leg {i} at {t:.2f} s: {e:.3f} mm" for i, t, e in landing))
             if not contacts:
                 ok &= path < TOL_PATH and worst < TOL_LANDING
-    check_holding_force()
+    ok &= check_holding_force()
     print("mujoco", mujoco.__version__, "agrees with tripod" if ok else "DISAGREES with tripod")
     sys.exit(0 if ok else 1)
 

@@ -34,8 +34,9 @@ pub mod xml;
 
 pub use controls::{ControlsOptions, MAX_CONTROL_SAMPLES, controls, controls_header};
 pub use mjcf::{
-    FOOT_PIVOT_MASS, FOOT_RADIUS, HOLDING_FACTOR, MjcfOptions, WELD_SOLIMP, WELD_SOLREF,
-    default_holding_force, foot_pivot_inertia, mjcf, robot_mass,
+    FOOT_PIVOT_MASS, FOOT_RADIUS, FOOT_SOLIMP, FOOT_SOLREF, HOLDING_FACTOR, MjcfOptions,
+    NOSLIP_ITERATIONS, WELD_SOLIMP, WELD_SOLREF, default_holding_force, foot_pivot_inertia, mjcf,
+    robot_mass,
 };
 pub use urdf::{
     DEFAULT_EFFORT, DEFAULT_VELOCITY, ROD_AXIAL_RATIO, UrdfOptions, link_inertia, trunk_inertia,
@@ -52,7 +53,7 @@ pub enum Error {
     #[error("{name} = {value} is out of range (allowed: {allowed})")]
     Option {
         /// The option (`effort`, `velocity`, `timestep`, `holding_force`,
-        /// `rate`, `cycles`).
+        /// `friction`, `tilt_arm`, `rate`, `cycles`).
         name: &'static str,
         /// The value given.
         value: Real,

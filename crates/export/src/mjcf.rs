@@ -44,8 +44,28 @@ pub const WELD_SOLREF: [Real; 2] = [0.002, 1.0];
 pub const WELD_SOLIMP: [Real; 3] = [0.99, 0.999, 0.001];
 
 /// Radius of each foot's contact sphere, m, at most a quarter of the trunk
-/// height.
+/// height; also the foot's rolling-friction arm when the config has no
+/// contact model ([`MjcfOptions::new`]).
 pub const FOOT_RADIUS: Real = 0.003;
+
+/// `solref` of the feet's contacts (time constant, damping ratio), given
+/// priority over the wall's so that MuJoCo uses them (and the foot's
+/// friction) as they are. MuJoCo's default (0.02 s, and the wall's own
+/// mixed in) let each foot of the paper's robot sink about 30 mm into the
+/// wall under its adhesion (docs/mujoco.md, check 3): a contact's
+/// stiffness in newtons per metre scales with the light foot's effective
+/// mass. At 0.002 s (four time steps) a foot sinks 0.09 mm at 17 N.
+pub const FOOT_SOLREF: [Real; 2] = [0.002, 1.0];
+
+/// `solimp` of the feet's contacts: nearly hard, as [`WELD_SOLIMP`].
+pub const FOOT_SOLIMP: [Real; 3] = [0.99, 0.999, 0.001];
+
+/// MuJoCo's `noslip_iterations`: a post-pass that removes the creep soft
+/// friction allows under a steady load. Without it a foot's rolling
+/// friction (its moment capacity) yields slowly and the trunk rolls off
+/// the wall even at a holding force above tripod's requirement
+/// (docs/mujoco.md, check 3).
+pub const NOSLIP_ITERATIONS: u32 = 20;
 
 /// Safety factor of the default holding force: each foot holds twice the
 /// robot's weight ([`default_holding_force`]).
@@ -82,6 +102,13 @@ pub struct MjcfOptions {
     /// Each foot's holding force, N (>= 0): the gain of its adhesion
     /// actuator (force at control 1).
     pub holding_force: [Real; 3],
+    /// Each foot's sliding friction coefficient against the wall (finite,
+    /// >= 0).
+    pub friction: [Real; 3],
+    /// Each foot's rolling-friction coefficient, m (finite, >= 0): its
+    /// moment capacity about in-wall axes per newton of normal load,
+    /// tripod's tilt arm `rho` (docs/stability.md section 3).
+    pub tilt_arm: [Real; 3],
     /// Every joint motor's torque limit, N m (> 0).
     pub effort: Real,
     /// MuJoCo's time step, s (> 0).
@@ -89,14 +116,34 @@ pub struct MjcfOptions {
 }
 
 impl MjcfOptions {
-    /// The defaults for `cfg`: [`default_holding_force`] on every foot,
-    /// [`crate::DEFAULT_EFFORT`], a 0.5 ms step.
+    /// The defaults for `cfg`, [`crate::DEFAULT_EFFORT`] and a 0.5 ms step.
+    /// A foot whose contact model (`legs[i].contact`) has a finite holding
+    /// force gets that model's holding force `F_s` (not derated by the
+    /// safety factor: MuJoCo is the physics), friction `mu` and tilt arm
+    /// `rho` (docs/mujoco.md derives the match); any other foot (no
+    /// contact model, or an ideal point) gets [`default_holding_force`],
+    /// friction 1 and [`FOOT_RADIUS`] as its arm. An infinite `mu` (no
+    /// slip limit) is written as 1.
     pub fn new(cfg: &RobotConfig) -> Self {
-        Self {
+        let mut opts = Self {
             holding_force: [default_holding_force(cfg); 3],
+            friction: [1.0; 3],
+            tilt_arm: [FOOT_RADIUS; 3],
             effort: crate::DEFAULT_EFFORT,
             timestep: 5e-4,
+        };
+        if let Some(st) = &cfg.stability {
+            for (i, c) in st.contacts.iter().enumerate() {
+                if c.holding().is_finite() {
+                    opts.holding_force[i] = c.holding();
+                    opts.tilt_arm[i] = c.tilt_arm();
+                    if c.mu().is_finite() {
+                        opts.friction[i] = c.mu();
+                    }
+                }
+            }
         }
+        opts
     }
 }
 
@@ -110,13 +157,19 @@ impl MjcfOptions {
 pub fn mjcf(cfg: &RobotConfig, opts: &MjcfOptions) -> Result<String, Error> {
     check_positive("effort", opts.effort, "N m")?;
     check_positive("timestep", opts.timestep, "s")?;
-    for f in opts.holding_force {
-        if !(f.is_finite() && f >= 0.0) {
-            return Err(Error::Option {
-                name: "holding_force",
-                value: f,
-                allowed: ">= 0 N, finite",
-            });
+    for (name, values, allowed) in [
+        ("holding_force", opts.holding_force, ">= 0 N, finite"),
+        ("friction", opts.friction, ">= 0, finite"),
+        ("tilt_arm", opts.tilt_arm, ">= 0 m, finite"),
+    ] {
+        for v in values {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::Option {
+                    name,
+                    value: v,
+                    allowed,
+                });
+            }
         }
     }
     let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1)?;
@@ -147,7 +200,7 @@ pub fn mjcf(cfg: &RobotConfig, opts: &MjcfOptions) -> Result<String, Error> {
     );
     let _ = writeln!(
         out,
-        "  <option timestep=\"{}\" gravity=\"{}\" integrator=\"implicitfast\" cone=\"elliptic\"/>",
+        "  <option timestep=\"{}\" gravity=\"{}\" integrator=\"implicitfast\" cone=\"elliptic\" noslip_iterations=\"{NOSLIP_ITERATIONS}\"/>",
         num(opts.timestep),
         num3([g.x, g.y, 0.0])
     );
@@ -163,9 +216,11 @@ pub fn mjcf(cfg: &RobotConfig, opts: &MjcfOptions) -> Result<String, Error> {
     let _ = writeln!(out, "    <default class=\"foot\">");
     let _ = writeln!(
         out,
-        "      <geom type=\"sphere\" size=\"{}\" contype=\"1\" conaffinity=\"1\" condim=\"6\" friction=\"1 0 {}\" rgba=\"0.9 0.4 0.2 1\"/>",
+        "      <geom type=\"sphere\" size=\"{}\" contype=\"1\" conaffinity=\"1\" condim=\"6\" priority=\"1\" solref=\"{} {}\" solimp=\"{}\" rgba=\"0.9 0.4 0.2 1\"/>",
         num(rho),
-        num(rho)
+        num(FOOT_SOLREF[0]),
+        num(FOOT_SOLREF[1]),
+        num3(FOOT_SOLIMP)
     );
     let _ = writeln!(out, "    </default>");
     let _ = writeln!(out, "  </default>");
@@ -296,8 +351,10 @@ pub fn mjcf(cfg: &RobotConfig, opts: &MjcfOptions) -> Result<String, Error> {
         );
         let _ = writeln!(
             out,
-            "{ind}  <geom name=\"leg{n}_foot\" class=\"foot\" pos=\"{}\"/>",
-            num3([0.0, 0.0, rho])
+            "{ind}  <geom name=\"leg{n}_foot\" class=\"foot\" pos=\"{}\" friction=\"{} 0 {}\"/>",
+            num3([0.0, 0.0, rho]),
+            num(opts.friction[i]),
+            num(opts.tilt_arm[i])
         );
         let _ = writeln!(out, "{ind}</body>");
         let _ = writeln!(out, "        </body>");
