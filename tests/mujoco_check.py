@@ -20,13 +20,17 @@ Runs `tripod export mjcf` and `tripod export controls` (1 kHz) and checks:
    MuJoCo's soft contacts on (the feet's spheres on the wall).
    Also: MuJoCo's own URDF import of `tripod export urdf` gives the MJCF's
    gravity torques at 50 random poses.
-3. holding force at 1.5x / 0.7x tripod's requirement (issue 14, check 3):
-   the cups config's feet replaced by tripod's model of MuJoCo's foot (a pad
-   with mu 1, the sphere's rolling coefficient as its tilt arm, no twist,
-   safety factor 1), tripod's smallest holding force over the cycle taken
-   from `tripod check`, then MuJoCo run with the welds off, the feet held
-   only by their adhesion actuators at 1.5x and 0.7x that force (soft
-   contacts on). Reported, not asserted (docs/mujoco.md: what happens).
+3. holding force at 1.5x / 0.7x tripod's requirement (issue 14, check 3), on
+   configs/hazra-hui-mujoco.toml (10 mm cups, safety factor 1): tripod's
+   smallest holding force from `tripod check`; MuJoCo with the welds off,
+   each support foot held only by its adhesion actuator and its contact
+   (rolling friction = the cup's tilt arm), each swinging foot's contact
+   off. Asserted: at 1.5x the trunk stays within 1 mm of its path and 0.1
+   deg of the wall's plane and every support foot within 0.2 mm of the
+   wall, in contact, the whole cycle; at 0.7x the robot stays on until
+   tripod's fall instant and comes off within 0.1 s after it (a support
+   foot loses its contact, the trunk turns 1 deg), the first feet to leave
+   being among those tripod finds at their limit.
 
 Prints the figures; exits non-zero when a check fails.
 """
@@ -383,6 +387,24 @@ def check_holding_force():
                       f" support feet within {wall:.3f} mm of the wall (tolerance {TOL_WALL}),"
                       f" support samples without contact: {len(lost)}")
                 ok &= err < TOL_HOLD_PATH and tilt < TOL_HOLD_TILT and wall < TOL_WALL and not lost
+                # Why the export sets them (printed, docs/mujoco.md): the same run without noslip, and with
+                # MuJoCo's default foot contact (no priority: solref/solimp mixed with the wall's defaults).
+                for label, change in (("noslip_iterations 0", "noslip"), ("MuJoCo's default foot contact", "soft")):
+                    mm = mujoco.MjModel.from_xml_path(path)
+                    if change == "noslip":
+                        mm.opt.noslip_iterations = 0
+                    else:
+                        for i in (1, 2, 3):
+                            g = mm.geom(f"leg{i}_foot").id
+                            mm.geom_priority[g] = 0
+                            mm.geom_solref[g] = mm.geom_solref[mm.geom("wall").id]
+                            mm.geom_solimp[g] = mm.geom_solimp[mm.geom("wall").id]
+                    lg = hold(mm, rows)
+                    sink = -min(z for l in lg for z in l[3] if not math.isnan(z))
+                    bad = next((l[0] for l in lg if l[2] > OFF_TILT), None)
+                    print(f"check 3: the same at 1.5x with {label}: largest path error {max(l[1] for l in lg):.1f} mm,"
+                          f" support feet up to {sink:.3f} mm into the wall, trunk tilted {OFF_TILT} deg at "
+                          + (f"{bad:.3f} s" if bad is not None else "no time"))
             else:
                 off = next((l for l in log if l[2] > OFF_TILT), None)
                 left = next(((l[0], i + 1) for l in log for i in range(3) if l[4][i] == 0), None)
@@ -395,13 +417,14 @@ def check_holding_force():
                 lost_at = {i + 1: next((l[0] for l in log if l[4][i] == 0), None) for i in range(3)}
                 lost_text = ", ".join(f"foot {i} at {t:.4f} s" for i, t in lost_at.items() if t is not None)
                 print(f"check 3: MuJoCo at 0.7x = {factor * need:.4f} N per foot, no welds: on the wall until"
-                      f" {t_fall:.3f} s (largest path error before it {before:.3f} mm); first support foot to lose its"
-                      f" contact: foot {left[1]} at {left[0]:.4f} s ({lost_text}); trunk tilted {OFF_TILT} deg at {off[0]:.4f} s;"
+                      f" {t_fall:.3f} s (largest path error before it {before:.3f} mm); support feet losing their"
+                      f" contact: {lost_text}; trunk tilted {OFF_TILT} deg at {off[0]:.4f} s;"
                       f" at the end {end[1]:.0f} mm off its path")
+                first = [i for i, t in lost_at.items() if t == left[0]]
                 print(f"check 3: tripod says foot {'/'.join(map(str, tied))} (tied within {100 * TIE:.0f} %:"
-                      f" {', '.join(f'{v:.6f}' for v in req if v is not None)} N) at {t_fall:.3f} s; MuJoCo: foot {left[1]}"
-                      f" at {left[0]:.4f} s, {left[0] - t_fall:+.4f} s (tolerance 0 to {TOL_INSTANT} s)")
-                ok &= before < TOL_HOLD_PATH and left[1] in tied and 0.0 <= left[0] - t_fall <= TOL_INSTANT
+                      f" {', '.join(f'{v:.6f}' for v in req if v is not None)} N) at {t_fall:.3f} s; MuJoCo: foot"
+                      f" {'/'.join(map(str, first))} at {left[0]:.4f} s, {left[0] - t_fall:+.4f} s (tolerance 0 to {TOL_INSTANT} s)")
+                ok &= before < TOL_HOLD_PATH and set(first) <= set(tied) and 0.0 <= left[0] - t_fall <= TOL_INSTANT
                 ok &= 0.0 <= off[0] - t_fall <= TOL_INSTANT
     print(f"check 3: {'holds' if ok else 'FAILS'}")
     return ok

@@ -321,3 +321,95 @@ fn the_controls_are_the_control_ticks_samples() {
         }
     }
 }
+
+/// The MuJoCo config (configs/hazra-hui-mujoco.toml): 10 mm cups at safety
+/// factor 1.
+fn mujoco_config() -> RobotConfig {
+    tripod_config::parse(
+        "hazra-hui-mujoco.toml",
+        include_str!("../../../../configs/hazra-hui-mujoco.toml"),
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_mjcf_foot_takes_its_holding_force_friction_and_tilt_arm_from_the_contact_model() {
+    let cfg = mujoco_config();
+    let st = cfg.stability.expect("the config has contacts");
+    let opts = MjcfOptions::new(&cfg);
+    let doc_text = mjcf(&cfg, &opts).unwrap();
+    let doc = Document::parse(&doc_text).unwrap();
+    for (i, c) in st.contacts.iter().enumerate() {
+        let n = i + 1;
+        // The cup of radius 10 mm: F_s = 20 N (not derated), mu = 0.5, rho = r.
+        assert_eq!(c.holding(), 20.0);
+        assert_eq!(c.tilt_arm(), 0.01);
+        let gain = nums(attr(&doc, "adhesion", &format!("leg{n}_adhesion"), "gain"))[0];
+        assert_eq!(gain, c.holding());
+        let friction = nums(attr(&doc, "geom", &format!("leg{n}_foot"), "friction"));
+        assert_eq!(friction, [c.mu(), 0.0, c.tilt_arm()]);
+    }
+    // The paper's robot has no contact model: twice its weight, friction 1,
+    // the sphere's radius as the arm (as before the contact models).
+    let paper_cfg = paper();
+    let text = mjcf(&paper_cfg, &MjcfOptions::new(&paper_cfg)).unwrap();
+    let doc = Document::parse(&text).unwrap();
+    for n in 1..=3 {
+        let friction = nums(attr(&doc, "geom", &format!("leg{n}_foot"), "friction"));
+        assert_eq!(friction, [1.0, 0.0, tripod_export::FOOT_RADIUS]);
+    }
+}
+
+#[test]
+fn the_mjcf_feet_contacts_are_stiff_have_priority_and_noslip_is_on() {
+    let cfg = mujoco_config();
+    let text = mjcf(&cfg, &MjcfOptions::new(&cfg)).unwrap();
+    let doc = Document::parse(&text).unwrap();
+    let class = doc
+        .descendants()
+        .find(|x| x.has_tag_name("default") && x.attribute("class") == Some("foot"))
+        .unwrap()
+        .children()
+        .find(|c| c.has_tag_name("geom"))
+        .unwrap();
+    assert_eq!(class.attribute("priority"), Some("1"));
+    assert_eq!(
+        nums(class.attribute("solref").unwrap()),
+        tripod_export::FOOT_SOLREF
+    );
+    assert_eq!(
+        nums(class.attribute("solimp").unwrap()),
+        tripod_export::FOOT_SOLIMP
+    );
+    let opt = doc
+        .descendants()
+        .find(|x| x.has_tag_name("option"))
+        .unwrap();
+    assert_eq!(
+        opt.attribute("noslip_iterations")
+            .unwrap()
+            .parse::<u32>()
+            .unwrap(),
+        tripod_export::NOSLIP_ITERATIONS
+    );
+    // MuJoCo wants the time constant at least two steps.
+    assert!(tripod_export::FOOT_SOLREF[0] >= 2.0 * MjcfOptions::new(&cfg).timestep);
+}
+
+#[test]
+fn the_mjcf_refuses_a_negative_or_non_finite_friction_or_tilt_arm() {
+    let cfg = paper();
+    for (which, v) in [(0, -0.1), (1, f64::NAN), (0, f64::INFINITY)] {
+        let mut o = MjcfOptions::new(&cfg);
+        if which == 0 {
+            o.friction[2] = v;
+        } else {
+            o.tilt_arm[0] = v;
+        }
+        let msg = mjcf(&cfg, &o).unwrap_err().to_string();
+        assert!(
+            msg.contains(if which == 0 { "friction" } else { "tilt_arm" }),
+            "{msg}"
+        );
+    }
+}
