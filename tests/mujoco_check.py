@@ -46,8 +46,9 @@ import mujoco
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-TRIPOD = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else "tripod"
-CONFIG = os.path.abspath(sys.argv[2]) if len(sys.argv) > 2 else os.path.join(HERE, "..", "configs", "hazra-hui.toml")
+ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
+TRIPOD = os.path.abspath(ARGS[0]) if ARGS else "tripod"
+CONFIG = os.path.abspath(ARGS[1]) if len(ARGS) > 1 else os.path.join(HERE, "..", "configs", "hazra-hui.toml")
 
 # Tolerances (docs/mujoco.md says why).
 TOL_MODEL = 1e-12       # values written as shortest round-trip decimals
@@ -298,7 +299,7 @@ TOL_INSTANT = 0.1       # s: MuJoCo's come-off instant within [0, this] after tr
 TIE = 0.01              # feet whose tripod requirement is within 1 % of the largest are tied
 
 
-def hold(m, rows, adhesion=True):
+def hold(m, rows, adhesion=True, stop_when_off=False):
     """Replay the controls with the welds off: each support foot held only by
     its adhesion actuator and its contact; a swinging foot's contact is off
     (tripod's swing foot exerts no force on the wall). Returns, per sample,
@@ -313,7 +314,9 @@ def hold(m, rows, adhesion=True):
     vadr = [m.joint(n).dofadr[0] for n in names]
     act = [m.actuator(n).id for n in names]
     adh = [m.actuator(f"leg{i}_adhesion").id for i in (1, 2, 3)]
-    geoms = [m.geom(f"leg{i}_foot").id for i in (1, 2, 3)]
+    # Every colliding geom of each foot body (one sphere as exported; a ring in `--thresholds`).
+    geoms = [[g for g in range(m.ngeom) if m.geom_bodyid[g] == m.body(f"leg{i}_foot").id and m.geom_contype[g]]
+             for i in (1, 2, 3)]
     cols = lambda key, unit: [f"leg{i}_{key}{j}_{unit}" for i in (1, 2, 3) for j in (1, 2)]
     q_cols, qd_cols, tau_cols = cols("q", "rad"), cols("qd", "rad_s"), cols("tau", "Nm")
     trunk = m.body("trunk").id
@@ -332,7 +335,7 @@ def hold(m, rows, adhesion=True):
         n = [0, 0, 0]
         for c in range(d.ncon):
             for i in range(3):
-                if geoms[i] in d.contact[c].geom:
+                if d.contact[c].geom[0] in geoms[i] or d.contact[c].geom[1] in geoms[i]:
                     n[i] += 1
         log.append((d.time, 1000 * np.linalg.norm(d.xpos[trunk] - want),
                     math.degrees(math.acos(min(1.0, d.xmat[trunk][8]))),
@@ -340,6 +343,8 @@ def hold(m, rows, adhesion=True):
                     # -1: swinging, or landing this sample (its contact is made by the next step)
                     [n[i] if on[i] and was_on[i] else -1 for i in range(3)]))
         was_on = on
+        if stop_when_off and log[-1][2] > OFF_TILT:
+            break
         if k < steps:
             mujoco.mj_step(m, d)
     return log
@@ -430,7 +435,63 @@ def check_holding_force():
     return ok
 
 
+def ring_foot(xml, n=12, ball=0.001, margin=0.0005):
+    """The exported model with each foot's sphere replaced by a flat ring:
+    n spheres of radius `ball` on a circle of the foot's tilt arm (the cup's
+    radius), sliding friction only, margin = gap so that a contact lifted
+    by less than `margin` keeps its share of the adhesion."""
+    import re
+
+    def ring(match):
+        leg, mu, rho = match.group(1), float(match.group(2)), float(match.group(3))
+        return "".join(
+            f'<geom name="{leg}_ring{k}" class="foot" size="{ball!r}" condim="3" friction="{mu!r} 0 0"'
+            f' margin="{margin!r}" gap="{margin!r}" pos="{rho * math.cos(2 * math.pi * k / n)!r}'
+            f' {rho * math.sin(2 * math.pi * k / n)!r} {ball!r}"/>' for k in range(n))
+    return re.sub(r'<geom name="(leg\d)_foot" class="foot" pos="[^"]*" friction="([^ ]+) 0 ([^"]+)"/>', ring, xml)
+
+
+def thresholds(mus):
+    """`--thresholds`: MuJoCo's own smallest holding force that keeps the
+    robot on the wall until the end of each stage (bisection over the
+    factor, 8 runs each), against tripod's, per friction coefficient, with
+    the exported sphere and with a ring foot; not part of the check
+    (docs/mujoco.md)."""
+    import json
+    base = open(MUJOCO_CONFIG).read()
+    with tempfile.TemporaryDirectory() as cwd:
+        tripod("export", "controls", os.path.abspath(MUJOCO_CONFIG), "-o", "controls.csv", "--rate", "1000", cwd=cwd)
+        rows = load_controls(os.path.join(cwd, "controls.csv"))
+        for mu in mus:
+            open(os.path.join(cwd, "t.toml"), "w").write(base.replace("mu = 1.0", f"mu = {mu!r}"))
+            st = json.loads(tripod("check", "t.toml", "--format", "json", cwd=cwd))["stability"]
+            need = max(st["smallest_holding_n"])
+            stages = ", ".join(f"{x['stage']}: {20.0 / x['min_safety_factor']:.4f}" for x in st["stages"])
+            for foot in ("sphere", "ring"):
+                def off(factor):
+                    tripod("export", "mjcf", "t.toml", "-o", "t.xml", "--holding-force", repr(factor * need), cwd=cwd)
+                    xml = open(os.path.join(cwd, "t.xml")).read()
+                    m = mujoco.MjModel.from_xml_string(ring_foot(xml) if foot == "ring" else xml)
+                    log = hold(m, rows, stop_when_off=True)
+                    return log[-1][0] if log[-1][2] > OFF_TILT else math.inf
+                found = []
+                for end in (2.0, 4.0, 6.0):
+                    lo, hi = 0.2, 1.5
+                    for _ in range(8):
+                        mid = (lo + hi) / 2
+                        if off(mid) > end:
+                            hi = mid
+                        else:
+                            lo = mid
+                    found.append(f"{hi * need:.4f}")
+                print(f"thresholds, mu = {mu}, {foot}: holding force (N) that keeps the robot on to the end of stage 1, 2, 3:"
+                      f" MuJoCo {', '.join(found)}; tripod per stage {stages}")
+
+
 def main():
+    if "--thresholds" in sys.argv:
+        thresholds([1.0, 0.5])
+        return
     c, links, trunk, g = config()
     with tempfile.TemporaryDirectory() as cwd:
         model_path = os.path.join(cwd, "tripod.xml")

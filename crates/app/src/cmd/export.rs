@@ -37,7 +37,8 @@ pub enum Export {
         /// The file to write (atomically); default: stdout.
         #[arg(short = 'o', long = "out")]
         out: Option<PathBuf>,
-        /// Every foot's holding force, N (default: twice the robot's weight).
+        /// Every foot's holding force, N (default: the foot's contact model's,
+        /// else twice the robot's weight).
         #[arg(long, allow_negative_numbers = true)]
         holding_force: Option<f64>,
         /// Every joint motor's torque limit, N m.
