@@ -451,6 +451,48 @@ def ring_foot(xml, n=12, ball=0.001, margin=0.0005):
     return re.sub(r'<geom name="(leg\d)_foot" class="foot" pos="[^"]*" friction="([^ ]+) 0 ([^"]+)"/>', ring, xml)
 
 
+def coupled_need(rows, mu, rho, h, elliptic):
+    """The smallest holding force (N, the same on every foot, S = 1) that
+    lets the out-of-plane block balance at each 50th two-foot sample, the
+    in-plane foot forces fixed to tripod's (the controls' force columns),
+    per stage: each foot N = f_z + F >= the larger of |f_t| / mu and |m_t| /
+    rho (tripod's separate cones) or their root-sum-square (MuJoCo's
+    elliptic cone). Needs scipy (SLSQP); None without it."""
+    try:
+        from scipy.optimize import minimize
+    except ImportError:
+        return None
+    out = {}
+    for r in rows[::50]:
+        sup = [i for i in (1, 2, 3) if r[f"leg{i}_adhere"] == 1]
+        if len(sup) != 2:
+            continue
+        p = [np.array([r[f"leg{i}_foot_x_m"], r[f"leg{i}_foot_y_m"]]) for i in sup]
+        ft = [math.hypot(r[f"leg{i}_force_x_N"], r[f"leg{i}_force_y_N"]) for i in sup]
+        fx = sum(r[f"leg{i}_force_x_N"] for i in sup)
+        fy = sum(r[f"leg{i}_force_y_N"] for i in sup)
+        mx, my = -h * fy, h * fx  # docs/stability.md section 2: every body h above the wall
+        # x = [f_z at the first foot (the second's is -x0), m_x, m_y at each foot, F]
+        eqs = [lambda x: (p[0][1] - p[1][1]) * x[0] + x[1] + x[3] - mx,
+               lambda x: -(p[0][0] - p[1][0]) * x[0] + x[2] + x[4] - my]
+
+        def limits(x):
+            res = []
+            for k, (fz, m) in enumerate(((x[0], x[1:3]), (-x[0], x[3:5]))):
+                n, a, b = fz + x[5], ft[k] / mu, np.linalg.norm(m) / rho
+                res += [n - math.hypot(a, b)] if elliptic else [n - a, n - b]
+            return np.array(res)
+        best = math.inf
+        for x0 in ([0, mx / 2, my / 2, mx / 2, my / 2, 5], [0.5, 0, 0, mx, my, 5], [-0.5, mx, my, 0, 0, 5]):
+            sol = minimize(lambda x: x[5], x0, method="SLSQP", options={"maxiter": 300, "ftol": 1e-10},
+                           constraints=[{"type": "eq", "fun": e} for e in eqs] + [{"type": "ineq", "fun": limits}])
+            if sol.success:
+                best = min(best, sol.fun)
+        stage = min(3, int(r["t_s"] // 2) + 1)
+        out[stage] = max(out.get(stage, 0.0), best)
+    return out
+
+
 def thresholds(mus):
     """`--thresholds`: MuJoCo's own smallest holding force that keeps the
     robot on the wall until the end of each stage (bisection over the
@@ -467,6 +509,13 @@ def thresholds(mus):
             st = json.loads(tripod("check", "t.toml", "--format", "json", cwd=cwd))["stability"]
             need = max(st["smallest_holding_n"])
             stages = ", ".join(f"{x['stage']}: {20.0 / x['min_safety_factor']:.4f}" for x in st["stages"])
+            h = tomllib.loads(base)["trunk"]["height"]
+            for elliptic in (False, True):
+                need_c = coupled_need(rows, mu, tomllib.loads(base)["legs"][0]["contact"]["radius"], h, elliptic)
+                if need_c is not None:
+                    print(f"thresholds, mu = {mu}: with tripod's in-plane foot forces, 20 Hz, "
+                          f"{'elliptic cone (MuJoCo)' if elliptic else 'separate cones (tripod)'}: per stage "
+                          + ", ".join(f"{k}: {v:.4f}" for k, v in sorted(need_c.items())))
             for foot in ("sphere", "ring"):
                 def off(factor):
                     tripod("export", "mjcf", "t.toml", "-o", "t.xml", "--holding-force", repr(factor * need), cwd=cwd)
