@@ -525,14 +525,15 @@ def thresholds(mus):
                     return log[-1][0] if log[-1][2] > OFF_TILT else math.inf
                 found = []
                 for end in (2.0, 4.0, 6.0):
-                    lo, hi = 0.2, 1.5
+                    lo, hi, t_lo = 0.2, 1.5, off(0.2)
                     for _ in range(8):
                         mid = (lo + hi) / 2
-                        if off(mid) > end:
+                        t = off(mid)
+                        if t > end:
                             hi = mid
                         else:
-                            lo = mid
-                    found.append(f"{hi * need:.4f}")
+                            lo, t_lo = mid, t
+                    found.append(f"{hi * need:.4f} (just below: off at {t_lo:.3f} s)")
                 print(f"thresholds, mu = {mu}, {foot}: holding force (N) that keeps the robot on to the end of stage 1, 2, 3:"
                       f" MuJoCo {', '.join(found)}; tripod per stage {stages}")
 
