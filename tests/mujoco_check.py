@@ -33,6 +33,13 @@ Runs `tripod export mjcf` and `tripod export controls` (1 kHz) and checks:
    being among those tripod finds at their limit.
 
 Prints the figures; exits non-zero when a check fails.
+
+    python3 tests/mujoco_check.py target/debug/tripod --thresholds
+
+instead bisects MuJoCo's own smallest holding force per stage (sphere and
+ring foot, mu 1 and 0.5) beside tripod's and, with scipy, the same
+out-of-plane problem under separate and elliptic cones; a diagnostic for
+docs/mujoco.md (several minutes), not a check.
 """
 
 import math
