@@ -20,15 +20,26 @@ Runs `tripod export mjcf` and `tripod export controls` (1 kHz) and checks:
    MuJoCo's soft contacts on (the feet's spheres on the wall).
    Also: MuJoCo's own URDF import of `tripod export urdf` gives the MJCF's
    gravity torques at 50 random poses.
-3. holding force at 1.5x / 0.7x tripod's requirement (issue 14, check 3):
-   the cups config's feet replaced by tripod's model of MuJoCo's foot (a pad
-   with mu 1, the sphere's rolling coefficient as its tilt arm, no twist,
-   safety factor 1), tripod's smallest holding force over the cycle taken
-   from `tripod check`, then MuJoCo run with the welds off, the feet held
-   only by their adhesion actuators at 1.5x and 0.7x that force (soft
-   contacts on). Reported, not asserted (docs/mujoco.md: what happens).
+3. holding force at 1.5x / 0.7x tripod's requirement (issue 14, check 3), on
+   configs/hazra-hui-mujoco.toml (10 mm cups, safety factor 1): tripod's
+   smallest holding force from `tripod check`; MuJoCo with the welds off,
+   each support foot held only by its adhesion actuator and its contact
+   (rolling friction = the cup's tilt arm), each swinging foot's contact
+   off. Asserted: at 1.5x the trunk stays within 1 mm of its path and 0.1
+   deg of the wall's plane and every support foot within 0.2 mm of the
+   wall, in contact, the whole cycle; at 0.7x the robot stays on until
+   tripod's fall instant and comes off within 0.1 s after it (a support
+   foot loses its contact, the trunk turns 1 deg), the first feet to leave
+   being among those tripod finds at their limit.
 
 Prints the figures; exits non-zero when a check fails.
+
+    python3 tests/mujoco_check.py target/debug/tripod --thresholds
+
+instead bisects MuJoCo's own smallest holding force per stage (sphere and
+ring foot, mu 1 and 0.5) beside tripod's and, with scipy, the same
+out-of-plane problem under separate and elliptic cones; a diagnostic for
+docs/mujoco.md (several minutes), not a check.
 """
 
 import math
@@ -42,8 +53,9 @@ import mujoco
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-TRIPOD = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else "tripod"
-CONFIG = os.path.abspath(sys.argv[2]) if len(sys.argv) > 2 else os.path.join(HERE, "..", "configs", "hazra-hui.toml")
+ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
+TRIPOD = os.path.abspath(ARGS[0]) if ARGS else "tripod"
+CONFIG = os.path.abspath(ARGS[1]) if len(ARGS) > 1 else os.path.join(HERE, "..", "configs", "hazra-hui.toml")
 
 # Tolerances (docs/mujoco.md says why).
 TOL_MODEL = 1e-12       # values written as shortest round-trip decimals
@@ -285,45 +297,258 @@ def simulate(m, rows, c, contacts, welds=True):
     return path_err, landing, ff_sum / (ff_sum + pd_sum), tilt
 
 
+MUJOCO_CONFIG = os.path.join(HERE, "..", "configs", "hazra-hui-mujoco.toml")
+TOL_WALL = 0.2          # mm: at 1.5x, every support foot within this of the wall (it sinks 0.04 mm)
+TOL_HOLD_PATH = 1.0     # mm: at 1.5x, the trunk's largest path error (as check 2)
+TOL_HOLD_TILT = 0.1     # deg: at 1.5x, the trunk's largest tilt out of the wall's plane
+OFF_TILT = 1.0          # deg: the robot "comes off" when the trunk has turned this far out of the plane
+TOL_INSTANT = 0.1       # s: MuJoCo's come-off instant within [0, this] after tripod's fall instant
+TIE = 0.01              # feet whose tripod requirement is within 1 % of the largest are tied
+
+
+def hold(m, rows, adhesion=True, stop_when_off=False):
+    """Replay the controls with the welds off: each support foot held only by
+    its adhesion actuator and its contact; a swinging foot's contact is off
+    (tripod's swing foot exerts no force on the wall). Returns, per sample,
+    the time, the trunk's path error (mm) and tilt (deg), each support foot's
+    height above the wall (mm, nan while it swings) and contact count."""
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, m.key("start").id)
+    t_rows, dt = rows["t_s"], m.opt.timestep
+    steps = int(round(t_rows[-1] / dt))
+    names = [f"leg{i}_{n}" for i in (1, 2, 3) for n in ("hip", "knee")]
+    qadr = [m.joint(n).qposadr[0] for n in names]
+    vadr = [m.joint(n).dofadr[0] for n in names]
+    act = [m.actuator(n).id for n in names]
+    adh = [m.actuator(f"leg{i}_adhesion").id for i in (1, 2, 3)]
+    # Every colliding geom of each foot body (one sphere as exported; a ring in `--thresholds`).
+    geoms = [[g for g in range(m.ngeom) if m.geom_bodyid[g] == m.body(f"leg{i}_foot").id and m.geom_contype[g]]
+             for i in (1, 2, 3)]
+    cols = lambda key, unit: [f"leg{i}_{key}{j}_{unit}" for i in (1, 2, 3) for j in (1, 2)]
+    q_cols, qd_cols, tau_cols = cols("q", "rad"), cols("qd", "rad_s"), cols("tau", "Nm")
+    trunk = m.body("trunk").id
+    log, was_on = [], [False] * 3
+    for k in range(steps + 1):
+        r = rows[min(int(round(d.time / (t_rows[1] - t_rows[0]))), len(rows) - 1)]
+        on = [r[f"leg{i}_adhere"] == 1 for i in (1, 2, 3)]
+        for i in range(3):
+            m.geom_contype[geoms[i]] = m.geom_conaffinity[geoms[i]] = 1 if on[i] else 0
+        if k == 0:
+            mujoco.mj_forward(m, d)
+        pd = KP * (np.array([r[n] for n in q_cols]) - d.qpos[qadr]) + KD * (np.array([r[n] for n in qd_cols]) - d.qvel[vadr])
+        d.ctrl[act] = np.array([r[n] for n in tau_cols]) + pd
+        d.ctrl[adh] = [1.0 if (o and adhesion) else 0.0 for o in on]
+        want = np.array([r["body_x_m"], r["body_y_m"], r["body_z_m"]])
+        n = [0, 0, 0]
+        for c in range(d.ncon):
+            for i in range(3):
+                if d.contact[c].geom[0] in geoms[i] or d.contact[c].geom[1] in geoms[i]:
+                    n[i] += 1
+        log.append((d.time, 1000 * np.linalg.norm(d.xpos[trunk] - want),
+                    math.degrees(math.acos(min(1.0, d.xmat[trunk][8]))),
+                    [1000 * d.site(f"leg{i + 1}_foot").xpos[2] if on[i] else math.nan for i in range(3)],
+                    # -1: swinging, or landing this sample (its contact is made by the next step)
+                    [n[i] if on[i] and was_on[i] else -1 for i in range(3)]))
+        was_on = on
+        if stop_when_off and log[-1][2] > OFF_TILT:
+            break
+        if k < steps:
+            mujoco.mj_step(m, d)
+    return log
+
+
 def check_holding_force():
-    """Check 3: MuJoCo's feet held by adhesion alone at 1.5x and 0.7x the
-    holding force tripod finds necessary for a foot like MuJoCo's."""
-    cups = os.path.join(HERE, "..", "configs", "hazra-hui-cups.toml")
-    text = open(cups).read()
-    cup = 'model = "suction-cup"\nradius = 0.01\nholding_force = 20.0\nmu = 0.5\n'
-    # MuJoCo's foot: a 3 mm sphere, friction 1, rolling coefficient 3 mm, no
-    # torsional friction (mjcf.rs); at 1 N of holding force the pad's tilt
-    # arm is moment_capacity / holding_force = 3 mm.
-    pad = 'model = "pad"\nholding_force = 1.0\nmu = 1.0\nmoment_capacity = 0.003\ntwist_capacity = 1e-9\n'
-    text = text.replace(cup, pad).replace("safety_factor = 1.5", "safety_factor = 1.0")
+    """Check 3 (issue 14): the feet held only by their adhesion at 1.5x and
+    0.7x the holding force tripod finds necessary (docs/mujoco.md)."""
+    import json
+    cfg = os.path.abspath(MUJOCO_CONFIG)
     with tempfile.TemporaryDirectory() as cwd:
-        cfg = os.path.join(cwd, "pad.toml")
-        open(cfg, "w").write(text)
-        import json
-        out = subprocess.run([TRIPOD, "check", cfg, "--format", "json", "--allow-falls"], cwd=cwd,
-                             capture_output=True, text=True)
-        if out.returncode != 0:
-            print(f"check 3: tripod check failed: {out.stderr.strip()}")
-            return
-        need = json.loads(out.stdout)["stability"]["smallest_holding_n"]
-        if need[0] is None:
-            print("check 3: tripod finds no holding force that holds the robot with MuJoCo's feet")
-            return
-        f = max(need)
+        report = json.loads(tripod("check", cfg, "--format", "json", cwd=cwd))["stability"]
+        need = max(report["smallest_holding_n"])
         tripod("export", "controls", cfg, "-o", "controls.csv", "--rate", "1000", cwd=cwd)
         rows = load_controls(os.path.join(cwd, "controls.csv"))
-        c = tomllib.load(open(cfg, "rb"))
+        # tripod's prediction at 0.7x: the config with that holding force on every foot.
+        low = open(cfg).read().replace("holding_force = 20.0", f"holding_force = {0.7 * need!r}")
+        open(os.path.join(cwd, "low.toml"), "w").write(low)
+        low_report = json.loads(tripod("check", "low.toml", "--format", "json", "--allow-falls", cwd=cwd))["stability"]
+        falls = [s for s in low_report["stages"] if s["fall"] is not None]
+        ok = bool(falls)
+        if not ok:
+            print("check 3: tripod predicts no fall at 0.7x: FAIL")
+            return False
+        fall = falls[0]
+        t_fall = float(fall["fall"].split("t = ")[1].split(" s")[0])
+        # Which feet tripod says are at their limit: the falling stage's
+        # support feet by their requirement at the full holding force.
+        req = {s["stage"]: s["required_holding_n"] for s in report["stages"]}[fall["stage"]]
+        top = max(v for v in req if v is not None)
+        tied = [i + 1 for i, v in enumerate(req) if v is not None and v >= (1 - TIE) * top]
+        print(f"check 3: tripod ({os.path.basename(cfg)}, safety factor {report['safety_factor']}): smallest holding force"
+              f" {need:.4f} N per foot; at 0.7x = {0.7 * need:.4f} N: {fall['fall']}")
         for factor in (1.5, 0.7):
             path = os.path.join(cwd, f"m{factor}.xml")
-            tripod("export", "mjcf", cfg, "-o", path, "--holding-force", f"{factor * f}", cwd=cwd)
-            m = mujoco.MjModel.from_xml_path(path)
-            err, _, _, tilt = simulate(m, rows, c, contacts=True, welds=False)
-            print(f"check 3: adhesion {factor}x tripod's {f:.4f} N = {factor * f:.4f} N per foot, no welds:"
-                  f" largest trunk path error {err:.3f} mm, support feet off the wall up to"
-                  f" {simulate.off_wall_mm:.3f} mm, trunk tilt at the end {tilt:.3f} deg")
+            tripod("export", "mjcf", cfg, "-o", path, "--holding-force", repr(factor * need), cwd=cwd)
+            log = hold(mujoco.MjModel.from_xml_path(path), rows)
+            if factor == 1.5:
+                err = max(l[1] for l in log)
+                tilt = max(l[2] for l in log)
+                wall = max(abs(z) for l in log for z in l[3] if not math.isnan(z))
+                lost = [(l[0], i + 1) for l in log for i in range(3) if l[4][i] == 0]
+                print(f"check 3: MuJoCo at 1.5x = {factor * need:.4f} N per foot, no welds: stays on: largest trunk path"
+                      f" error {err:.3f} mm (tolerance {TOL_HOLD_PATH}), tilt {tilt:.4f} deg (tolerance {TOL_HOLD_TILT}),"
+                      f" support feet within {wall:.3f} mm of the wall (tolerance {TOL_WALL}),"
+                      f" support samples without contact: {len(lost)}")
+                ok &= err < TOL_HOLD_PATH and tilt < TOL_HOLD_TILT and wall < TOL_WALL and not lost
+                # Why the export sets them (printed, docs/mujoco.md): the same run without noslip, and with
+                # MuJoCo's default foot contact (no priority: solref/solimp mixed with the wall's defaults).
+                for label, change in (("noslip_iterations 0", "noslip"), ("MuJoCo's default foot contact", "soft")):
+                    mm = mujoco.MjModel.from_xml_path(path)
+                    if change == "noslip":
+                        mm.opt.noslip_iterations = 0
+                    else:
+                        for i in (1, 2, 3):
+                            g = mm.geom(f"leg{i}_foot").id
+                            mm.geom_priority[g] = 0
+                            mm.geom_solref[g] = mm.geom_solref[mm.geom("wall").id]
+                            mm.geom_solimp[g] = mm.geom_solimp[mm.geom("wall").id]
+                    lg = hold(mm, rows)
+                    sink = -min(z for l in lg for z in l[3] if not math.isnan(z))
+                    bad = next((l[0] for l in lg if l[2] > OFF_TILT), None)
+                    print(f"check 3: the same at 1.5x with {label}: largest path error {max(l[1] for l in lg):.1f} mm,"
+                          f" support feet up to {sink:.3f} mm into the wall, trunk tilted {OFF_TILT} deg at "
+                          + (f"{bad:.3f} s" if bad is not None else "no time"))
+            else:
+                off = next((l for l in log if l[2] > OFF_TILT), None)
+                left = next(((l[0], i + 1) for l in log for i in range(3) if l[4][i] == 0), None)
+                before = max((l[1] for l in log if l[0] < t_fall), default=0.0)
+                if off is None or left is None:
+                    print(f"check 3: MuJoCo at 0.7x = {factor * need:.4f} N per foot does not come off: FAIL")
+                    ok = False
+                    continue
+                end = log[-1]
+                lost_at = {i + 1: next((l[0] for l in log if l[4][i] == 0), None) for i in range(3)}
+                lost_text = ", ".join(f"foot {i} at {t:.4f} s" for i, t in lost_at.items() if t is not None)
+                print(f"check 3: MuJoCo at 0.7x = {factor * need:.4f} N per foot, no welds: on the wall until"
+                      f" {t_fall:.3f} s (largest path error before it {before:.3f} mm); support feet losing their"
+                      f" contact: {lost_text}; trunk tilted {OFF_TILT} deg at {off[0]:.4f} s;"
+                      f" at the end {end[1]:.0f} mm off its path")
+                first = [i for i, t in lost_at.items() if t == left[0]]
+                print(f"check 3: tripod says foot {'/'.join(map(str, tied))} (tied within {100 * TIE:.0f} %:"
+                      f" {', '.join(f'{v:.6f}' for v in req if v is not None)} N) at {t_fall:.3f} s; MuJoCo: foot"
+                      f" {'/'.join(map(str, first))} at {left[0]:.4f} s, {left[0] - t_fall:+.4f} s (tolerance 0 to {TOL_INSTANT} s)")
+                ok &= before < TOL_HOLD_PATH and set(first) <= set(tied) and 0.0 <= left[0] - t_fall <= TOL_INSTANT
+                ok &= 0.0 <= off[0] - t_fall <= TOL_INSTANT
+    print(f"check 3: {'holds' if ok else 'FAILS'}")
+    return ok
+
+
+def ring_foot(xml, n=12, ball=0.001, margin=0.0005):
+    """The exported model with each foot's sphere replaced by a flat ring:
+    n spheres of radius `ball` on a circle of the foot's tilt arm (the cup's
+    radius), sliding friction only, margin = gap so that a contact lifted
+    by less than `margin` keeps its share of the adhesion."""
+    import re
+
+    def ring(match):
+        leg, mu, rho = match.group(1), float(match.group(2)), float(match.group(3))
+        return "".join(
+            f'<geom name="{leg}_ring{k}" class="foot" size="{ball!r}" condim="3" friction="{mu!r} 0 0"'
+            f' margin="{margin!r}" gap="{margin!r}" pos="{rho * math.cos(2 * math.pi * k / n)!r}'
+            f' {rho * math.sin(2 * math.pi * k / n)!r} {ball!r}"/>' for k in range(n))
+    return re.sub(r'<geom name="(leg\d)_foot" class="foot" pos="[^"]*" friction="([^ ]+) 0 ([^"]+)"/>', ring, xml)
+
+
+def coupled_need(rows, mu, rho, h, elliptic):
+    """The smallest holding force (N, the same on every foot, S = 1) that
+    lets the out-of-plane block balance at each 50th two-foot sample, the
+    in-plane foot forces fixed to tripod's (the controls' force columns),
+    per stage: each foot N = f_z + F >= the larger of |f_t| / mu and |m_t| /
+    rho (tripod's separate cones) or their root-sum-square (MuJoCo's
+    elliptic cone). Needs scipy (SLSQP); None without it."""
+    try:
+        from scipy.optimize import minimize
+    except ImportError:
+        return None
+    out = {}
+    for r in rows[::50]:
+        sup = [i for i in (1, 2, 3) if r[f"leg{i}_adhere"] == 1]
+        if len(sup) != 2:
+            continue
+        p = [np.array([r[f"leg{i}_foot_x_m"], r[f"leg{i}_foot_y_m"]]) for i in sup]
+        ft = [math.hypot(r[f"leg{i}_force_x_N"], r[f"leg{i}_force_y_N"]) for i in sup]
+        fx = sum(r[f"leg{i}_force_x_N"] for i in sup)
+        fy = sum(r[f"leg{i}_force_y_N"] for i in sup)
+        mx, my = -h * fy, h * fx  # docs/stability.md section 2: every body h above the wall
+        # x = [f_z at the first foot (the second's is -x0), m_x, m_y at each foot, F]
+        eqs = [lambda x: (p[0][1] - p[1][1]) * x[0] + x[1] + x[3] - mx,
+               lambda x: -(p[0][0] - p[1][0]) * x[0] + x[2] + x[4] - my]
+
+        def limits(x):
+            res = []
+            for k, (fz, m) in enumerate(((x[0], x[1:3]), (-x[0], x[3:5]))):
+                n, a, b = fz + x[5], ft[k] / mu, np.linalg.norm(m) / rho
+                res += [n - math.hypot(a, b)] if elliptic else [n - a, n - b]
+            return np.array(res)
+        best = math.inf
+        for x0 in ([0, mx / 2, my / 2, mx / 2, my / 2, 5], [0.5, 0, 0, mx, my, 5], [-0.5, mx, my, 0, 0, 5]):
+            sol = minimize(lambda x: x[5], x0, method="SLSQP", options={"maxiter": 300, "ftol": 1e-10},
+                           constraints=[{"type": "eq", "fun": e} for e in eqs] + [{"type": "ineq", "fun": limits}])
+            if sol.success:
+                best = min(best, sol.fun)
+        stage = min(3, int(r["t_s"] // 2) + 1)
+        out[stage] = max(out.get(stage, 0.0), best)
+    return out
+
+
+def thresholds(mus):
+    """`--thresholds`: MuJoCo's own smallest holding force that keeps the
+    robot on the wall until the end of each stage (bisection over the
+    factor, 8 runs each), against tripod's, per friction coefficient, with
+    the exported sphere and with a ring foot; not part of the check
+    (docs/mujoco.md)."""
+    import json
+    base = open(MUJOCO_CONFIG).read()
+    with tempfile.TemporaryDirectory() as cwd:
+        tripod("export", "controls", os.path.abspath(MUJOCO_CONFIG), "-o", "controls.csv", "--rate", "1000", cwd=cwd)
+        rows = load_controls(os.path.join(cwd, "controls.csv"))
+        for mu in mus:
+            open(os.path.join(cwd, "t.toml"), "w").write(base.replace("mu = 1.0", f"mu = {mu!r}"))
+            st = json.loads(tripod("check", "t.toml", "--format", "json", cwd=cwd))["stability"]
+            need = max(st["smallest_holding_n"])
+            stages = ", ".join(f"{x['stage']}: {20.0 / x['min_safety_factor']:.4f}" for x in st["stages"])
+            h = tomllib.loads(base)["trunk"]["height"]
+            for elliptic in (False, True):
+                need_c = coupled_need(rows, mu, tomllib.loads(base)["legs"][0]["contact"]["radius"], h, elliptic)
+                if need_c is not None:
+                    print(f"thresholds, mu = {mu}: with tripod's in-plane foot forces, 20 Hz, "
+                          f"{'elliptic cone (MuJoCo)' if elliptic else 'separate cones (tripod)'}: per stage "
+                          + ", ".join(f"{k}: {v:.4f}" for k, v in sorted(need_c.items())))
+            for foot in ("sphere", "ring"):
+                def off(factor):
+                    tripod("export", "mjcf", "t.toml", "-o", "t.xml", "--holding-force", repr(factor * need), cwd=cwd)
+                    xml = open(os.path.join(cwd, "t.xml")).read()
+                    m = mujoco.MjModel.from_xml_string(ring_foot(xml) if foot == "ring" else xml)
+                    log = hold(m, rows, stop_when_off=True)
+                    return log[-1][0] if log[-1][2] > OFF_TILT else math.inf
+                found = []
+                for end in (2.0, 4.0, 6.0):
+                    lo, hi, t_lo = 0.2, 1.5, off(0.2)
+                    for _ in range(8):
+                        mid = (lo + hi) / 2
+                        t = off(mid)
+                        if t > end:
+                            hi = mid
+                        else:
+                            lo, t_lo = mid, t
+                    found.append(f"{hi * need:.4f} (just below: off at {t_lo:.3f} s)")
+                print(f"thresholds, mu = {mu}, {foot}: holding force (N) that keeps the robot on to the end of stage 1, 2, 3:"
+                      f" MuJoCo {', '.join(found)}; tripod per stage {stages}")
 
 
 def main():
+    if "--thresholds" in sys.argv:
+        thresholds([1.0, 0.5])
+        return
     c, links, trunk, g = config()
     with tempfile.TemporaryDirectory() as cwd:
         model_path = os.path.join(cwd, "tripod.xml")
@@ -345,7 +570,7 @@ def main():
             print(f"forward ({label}): landing errors: " + ", ".join(f"leg {i} at {t:.2f} s: {e:.3f} mm" for i, t, e in landing))
             if not contacts:
                 ok &= path < TOL_PATH and worst < TOL_LANDING
-    check_holding_force()
+    ok &= check_holding_force()
     print("mujoco", mujoco.__version__, "agrees with tripod" if ok else "DISAGREES with tripod")
     sys.exit(0 if ok else 1)
 
