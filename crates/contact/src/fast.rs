@@ -20,7 +20,7 @@
 //! most three) breakpoints `r_j / c_j`.
 
 use crate::Real;
-use crate::program::{NV, Rows, Vec6, VecN};
+use crate::program::{NV, Rows, SHIFT, Vec6, VecN};
 use nalgebra::SMatrix;
 
 type Mat6 = SMatrix<Real, 6, 6>;
@@ -263,4 +263,412 @@ pub(crate) fn newton(a: &Rows, b: &Vec6, sets: &[FootSet; 3], lambda: Vec6) -> N
         steps: MAX_NEWTON,
         converged: false,
     }
+}
+
+// ---------------------------------------------------------------------
+// max-margin: proximal point around the lifted projection
+// (`docs/stability.md`, section 4, "max-margin by proximal point").
+// ---------------------------------------------------------------------
+
+/// One foot's cone data at a point `y`: the groups' radii and breakpoints
+/// in ascending order, for the effective normal load `N(n0)` of the
+/// projection (piecewise linear and nondecreasing in `n0`).
+#[derive(Debug, Clone, Copy, Default)]
+struct Radii {
+    r: [Real; 3],
+    c: [Real; 3],
+    bp: [Real; 3],
+    order: [usize; 3],
+    ng: usize,
+}
+
+impl Radii {
+    fn new(set: &FootSet, y: &[Real]) -> Self {
+        let mut out = Radii {
+            ng: set.ng,
+            order: [0, 1, 2],
+            ..Radii::default()
+        };
+        for (j, &(o, len, c)) in set.groups[..set.ng].iter().enumerate() {
+            let mut s = 0.0;
+            for v in &y[o..o + len] {
+                s += v * v;
+            }
+            out.r[j] = s.sqrt();
+            out.c[j] = c;
+            out.bp[j] = out.r[j] / c;
+        }
+        for a in 1..out.ng {
+            let mut b = a;
+            while b > 0 && out.bp[out.order[b - 1]] > out.bp[out.order[b]] {
+                out.order.swap(b - 1, b);
+                b -= 1;
+            }
+        }
+        out
+    }
+
+    /// The projection's `N` for the unshifted load `n0` (as in [`project`]).
+    fn n(&self, n0: Real) -> Real {
+        let ng = self.ng;
+        let sum_cr: Real = (0..ng).map(|j| self.c[j] * self.r[j]).sum();
+        if -n0 - sum_cr >= 0.0 {
+            return 0.0;
+        }
+        for k in 0..=ng {
+            let lo = if k == 0 {
+                0.0
+            } else {
+                self.bp[self.order[k - 1]]
+            };
+            let hi = if k < ng {
+                self.bp[self.order[k]]
+            } else {
+                Real::INFINITY
+            };
+            let (mut num, mut den) = (n0, 1.0);
+            for &j in &self.order[k..ng] {
+                num += self.c[j] * self.r[j];
+                den += self.c[j] * self.c[j];
+            }
+            let cand = num / den;
+            if cand <= hi || k == ng {
+                return cand.max(lo);
+            }
+        }
+        n0.max(0.0)
+    }
+
+    /// The loads `n0` at which `N(n0)` changes slope (at most four).
+    fn breaks(&self) -> ([Real; 4], usize) {
+        let ng = self.ng;
+        let mut out = [0.0; 4];
+        let mut sum_cr = 0.0;
+        for j in 0..ng {
+            sum_cr += self.c[j] * self.r[j];
+        }
+        out[0] = -sum_cr;
+        // N = bp_k with the groups above it clipped.
+        for k in 0..ng {
+            let j = self.order[k];
+            sum_cr -= self.c[j] * self.r[j];
+            let mut c2 = 0.0;
+            for &m in &self.order[k + 1..ng] {
+                c2 += self.c[m] * self.c[m];
+            }
+            out[k + 1] = self.bp[j] * (1.0 + c2) - sum_cr;
+        }
+        (out, ng + 1)
+    }
+}
+
+/// The lifted projection's Jacobian: the feet's blocks at the optimal
+/// `t`, and the rank-one coupling `w w' / d` through `t` (absent when `t =
+/// 0` is active).
+#[derive(Debug, Clone, Copy)]
+struct LiftJac {
+    feet: [Mat6; 3],
+    w: VecN,
+    d: Real,
+    coupled: bool,
+}
+
+impl LiftJac {
+    fn zeros() -> Self {
+        Self {
+            feet: [Mat6::zeros(); 3],
+            w: VecN::zeros(),
+            d: 1.0,
+            coupled: false,
+        }
+    }
+}
+
+/// The Euclidean projection of `(y, tau)` (`tau = y[SHIFT]`) onto the
+/// lifted set `{(x, t): t >= 0, x_i in K_i(t)}`, `K_i(t)` the foot's set
+/// with the effective normal load `N_i = x_fz,i + t h_i` (`h_i =
+/// sets[i].h`): the scalar `t` solves the increasing piecewise-linear `G(t)
+/// = t - tau - sum_i h_i (N_i(y_fz,i + t h_i) - y_fz,i - t h_i) = 0`, found
+/// exactly over its breakpoints; then each foot is projected at `t`.
+fn project_lifted(sets: &[FootSet; 3], y: &VecN, z: &mut VecN, jac: &mut LiftJac) {
+    let tau = y[SHIFT];
+    let mut radii = [Radii::default(); 3];
+    let mut yfz = [0.0; 3];
+    let mut h = [0.0; 3];
+    let mut cand = [0.0; 13];
+    let mut nc = 0;
+    for (i, set) in sets.iter().enumerate() {
+        if !(set.on && set.limited) {
+            continue;
+        }
+        radii[i] = Radii::new(set, &y.as_slice()[6 * i..6 * i + 6]);
+        yfz[i] = y[6 * i + 2];
+        h[i] = set.h;
+        if h[i] > 0.0 {
+            let (br, nb) = radii[i].breaks();
+            for &b in &br[..nb] {
+                let t = (b - yfz[i]) / h[i];
+                if t > 0.0 && t.is_finite() {
+                    cand[nc] = t;
+                    nc += 1;
+                }
+            }
+        }
+    }
+    let g = |t: Real| -> Real {
+        let mut v = t - tau;
+        for i in 0..3 {
+            if h[i] > 0.0 {
+                let n0 = yfz[i] + t * h[i];
+                v -= h[i] * (radii[i].n(n0) - n0);
+            }
+        }
+        v
+    };
+    // Insertion sort of the (at most 13) candidates.
+    for a in 1..nc {
+        let mut b = a;
+        while b > 0 && cand[b - 1] > cand[b] {
+            cand.swap(b - 1, b);
+            b -= 1;
+        }
+    }
+    let g0 = g(0.0);
+    let t = if g0 >= 0.0 {
+        0.0
+    } else {
+        let (mut ta, mut ga) = (0.0, g0);
+        let mut root = None;
+        for &tb in &cand[..nc] {
+            if tb <= ta {
+                continue;
+            }
+            let gb = g(tb);
+            if gb >= 0.0 {
+                root = Some(ta - ga * (tb - ta) / (gb - ga));
+                break;
+            }
+            (ta, ga) = (tb, gb);
+        }
+        root.unwrap_or_else(|| {
+            // Beyond the last breakpoint G is linear with slope >= 1.
+            let tb = ta + 1.0 + ta.abs();
+            let gb = g(tb);
+            ta - ga * (tb - ta) / (gb - ga)
+        })
+    };
+    let t = t.max(0.0);
+    let mut s = *sets;
+    jac.w.fill(0.0);
+    let mut d = 1.0;
+    for (i, set) in s.iter_mut().enumerate() {
+        set.h *= t;
+        let mut yb = [0.0; 6];
+        let mut zb = [0.0; 6];
+        for k in 0..6 {
+            yb[k] = y[6 * i + k];
+        }
+        if set.on {
+            project(set, &yb, &mut zb, &mut jac.feet[i]);
+            if set.limited && h[i] > 0.0 {
+                // d x_i / d t = h_i (J_i e_fz - e_fz).
+                for k in 0..6 {
+                    jac.w[6 * i + k] = h[i] * jac.feet[i][(k, 2)];
+                }
+                jac.w[6 * i + 2] -= h[i];
+                d += h[i] * h[i] * (1.0 - jac.feet[i][(2, 2)]);
+            }
+        } else {
+            jac.feet[i].fill(0.0);
+        }
+        for k in 0..6 {
+            z[6 * i + k] = zb[k];
+        }
+    }
+    z[SHIFT] = t;
+    jac.d = d;
+    jac.coupled = t > 0.0;
+}
+
+/// `phi` of the lifted projection of `y0` onto `{A x = b}`: `q.P(q) -
+/// |P(q)|^2 / 2 - b' l` with `q = y0 + A' l`.
+fn phi_lifted(
+    a: &Rows,
+    b: &Vec6,
+    sets: &[FootSet; 3],
+    y0: &VecN,
+    l: &Vec6,
+    z: &mut VecN,
+    jac: &mut LiftJac,
+) -> Real {
+    let q = y0 + a.transpose() * l;
+    project_lifted(sets, &q, z, jac);
+    q.dot(z) - 0.5 * z.norm_squared() - b.dot(l)
+}
+
+/// The semismooth Newton method for the lifted projection of `y0` (the
+/// same method as [`newton`]; the Jacobian gains the rank-one term of `t`).
+/// `tol` is the absolute gradient tolerance.
+fn newton_lifted(
+    a: &Rows,
+    b: &Vec6,
+    sets: &[FootSet; 3],
+    y0: &VecN,
+    lambda: Vec6,
+    tol: Real,
+) -> Newton {
+    let mut l = lambda;
+    let mut z = VecN::zeros();
+    let mut jac = LiftJac::zeros();
+    let mut f0 = phi_lifted(a, b, sets, y0, &l, &mut z, &mut jac);
+    let mut zt = VecN::zeros();
+    let mut jt = LiftJac::zeros();
+    let mut gn_prev = Real::INFINITY;
+    for step in 0..MAX_NEWTON {
+        let grad = a * z - b;
+        let gn = grad.norm();
+        if !gn.is_finite() {
+            break;
+        }
+        // The round-off of `A P(q)`: `q = y0 + A' l` is of order `sigma`.
+        // Converged at `tol`, or where the steps stall within `ROUND |q|`.
+        let q_norm = (y0 + a.transpose() * l).norm();
+        let stalled = step > 0 && gn > 0.5 * gn_prev && gn <= tol + ROUND * q_norm;
+        if gn <= tol + 0.01 * ROUND * q_norm || stalled {
+            return Newton {
+                x: z,
+                lambda: l,
+                steps: step,
+                converged: true,
+            };
+        }
+        let mut v = Mat6::zeros();
+        for (i, set) in sets.iter().enumerate() {
+            if !set.on {
+                continue;
+            }
+            let ai = a.fixed_view::<6, 6>(0, 6 * i);
+            v += ai * jac.feet[i] * ai.transpose();
+        }
+        if jac.coupled {
+            let aw = a * jac.w;
+            v += aw * aw.transpose() / jac.d;
+        }
+        let mu = 1e-12 * (1.0 + v.trace()) + 1e-3 * gn.min(1.0);
+        for k in 0..6 {
+            v[(k, k)] += mu;
+        }
+        let Some(ch) = v.cholesky() else {
+            break;
+        };
+        let dl = -ch.solve(&grad);
+        let slope = grad.dot(&dl);
+        let mut s = 1.0;
+        let mut accepted = false;
+        for _ in 0..40 {
+            let ln = l + dl * s;
+            let f = phi_lifted(a, b, sets, y0, &ln, &mut zt, &mut jt);
+            if f <= f0 + 1e-4 * s * slope || (a * zt - b).norm() <= 0.5 * gn {
+                l = ln;
+                f0 = f;
+                z = zt;
+                jac = jt;
+                accepted = true;
+                break;
+            }
+            s *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+        gn_prev = gn;
+    }
+    Newton {
+        x: z,
+        lambda: l,
+        steps: MAX_NEWTON,
+        converged: false,
+    }
+}
+
+/// The most proximal steps of [`max_margin`].
+pub(crate) const MAX_OUTER: usize = 16;
+/// The first proximal parameter of a cold start (scaled: `t` in multiples
+/// of the holding forces, forces over `fs`).
+pub(crate) const SIGMA0: Real = 1.0;
+/// The proximal parameter's cap (scaled): beyond it the projection's
+/// round-off (`~ sigma eps |z|`) outgrows the stopping test.
+const SIGMA_MAX: Real = 1e3;
+/// `|u_{k+1} - u_k|` (scaled, relative to `1 + u`) at which the proximal
+/// iteration stops, plus `ROUND sigma` (the projection's round-off).
+const T_TOL: Real = 1e-12;
+/// The relative round-off allowed in a lifted projection, `|A P(q) - b| <=
+/// TOL (1 + |b|) + ROUND |q|`, and in `u` per unit `sigma`.
+const ROUND: Real = 1e-14;
+
+/// How [`max_margin`] ended.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Prox {
+    /// The optimum `(x, t)` (scaled, `t` at `SHIFT`).
+    pub z: VecN,
+    /// The LP's balance multipliers `lambda / sigma` of the last step.
+    pub mu: Vec6,
+    /// The last proximal parameter.
+    pub sigma: Real,
+    pub outer: usize,
+    pub inner: usize,
+}
+
+/// `min t` subject to `A x = b`, `(x, t)` in the lifted set, by the
+/// proximal point iteration `z_{k+1} = P_F(z_k - sigma_k e_t)` (each a
+/// lifted projection by [`newton_lifted`], warm-started from `sigma_k mu_k`)
+/// from `z0` with multipliers `mu0` and parameter `sigma0`, growing `sigma`
+/// tenfold a step up to [`SIGMA_MAX`]. `None` when a projection does not
+/// converge or [`MAX_OUTER`] steps do not settle `t`.
+pub(crate) fn max_margin(
+    a: &Rows,
+    b: &Vec6,
+    sets: &[FootSet; 3],
+    z0: &VecN,
+    mu0: &Vec6,
+    sigma0: Real,
+) -> Option<Prox> {
+    let mut z = *z0;
+    let mut mu = *mu0;
+    let mut sigma = sigma0;
+    let mut inner = 0;
+    let bn = b.norm();
+    for outer in 0..MAX_OUTER {
+        let mut y0 = z;
+        y0[SHIFT] -= sigma;
+        let tol = TOL * (1.0 + bn);
+        let nt = newton_lifted(a, b, sets, &y0, mu * sigma, tol);
+        inner += nt.steps;
+        if !nt.converged || !nt.x.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let dt = (nt.x[SHIFT] - z[SHIFT]).abs();
+        z = nt.x;
+        mu = nt.lambda / sigma;
+        if dt <= (T_TOL + 2.0 * ROUND * sigma) * (1.0 + z[SHIFT]) {
+            // The balance to the round-off of an order-one projection: `z`
+            // projected onto the feasible set (sigma = 0), which moves it
+            // by the last step's round-off.
+            let polish = newton_lifted(a, b, sets, &z, Vec6::zeros(), tol);
+            inner += polish.steps;
+            if !polish.converged || !polish.x.iter().all(|v| v.is_finite()) {
+                return None;
+            }
+            let z = polish.x;
+            return Some(Prox {
+                z,
+                mu,
+                sigma,
+                outer: outer + 1,
+                inner,
+            });
+        }
+        sigma = (sigma * 10.0).min(SIGMA_MAX);
+    }
+    None
 }

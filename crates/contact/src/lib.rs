@@ -73,8 +73,8 @@ pub use balance::{Body, Wrench3, required_wrench};
 pub use model::{Contact, Holding, Pad, SuctionCup, safety};
 pub use solve::{
     ContactProblem, Fall, FallMode, Foot, FootResult, LegTorque, MAX_FEET, MIN_TORQUE_DELTA,
-    Objective, Path, Quantity, SafetyFactor, Solution, Solver, safety_factor, solve,
-    solve_min_torque,
+    Objective, Path, Quantity, SafetyFactor, Solution, Solver, safety_factor,
+    safety_factor_by_barrier, solve, solve_min_torque,
 };
 pub use tripod_geometry::{Matrix2, Real, Vec2, Vec3};
 

@@ -660,3 +660,110 @@ proptest! {
         }
     }
 }
+
+/// `max-margin` on the fast path (proximal point around the lifted
+/// projection, `docs/stability.md` section 4): over 2000 random problems
+/// (fixed seed) the share that takes it, and on each its `t*` against the
+/// barrier method's and clarabel's (1e-6), the limits (checked here) and
+/// the balance; a warm call from the same solver on the same and on a
+/// nearby problem agrees with a cold one to 1e-9.
+#[test]
+fn max_margin_takes_the_proximal_path() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    use tripod_contact::{Path, Solver, safety_factor_by_barrier};
+    let mut runner = TestRunner::new_with_rng(
+        Config::default(),
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]),
+    );
+    let strategy = problem_strategy();
+    let t_of = |s: Option<SafetyFactor>| match s {
+        Some(SafetyFactor::Finite(s)) => Some(1.0 / s),
+        Some(SafetyFactor::Unlimited) => Some(0.0),
+        None => None,
+    };
+    let (mut fast, mut barrier, mut none, mut trivial) = (0, 0, 0, 0);
+    let (mut outer_max, mut inner_max, mut warm_outer_max) = (0, 0, 0);
+    let mut worst_barrier: Real = 0.0;
+    let mut worst_clarabel: Real = 0.0;
+    for case in 0..2000 {
+        let p = strategy.new_tree(&mut runner).unwrap().current();
+        let mut solver = Solver::new();
+        let ours = t_of(solver.safety_factor(&p).unwrap());
+        let path = solver.last_path();
+        let by_barrier = t_of(safety_factor_by_barrier(&p).unwrap());
+        match path {
+            Some(Path::Proximal { outer, inner, .. }) => {
+                fast += 1;
+                outer_max = outer_max.max(outer);
+                inner_max = inner_max.max(inner);
+            }
+            Some(Path::Barrier) => {
+                barrier += 1;
+                eprintln!("barrier: case {case}: t {by_barrier:?}");
+            }
+            _ => trivial += 1,
+        }
+        let (Some(t), Some(tb)) = (ours, by_barrier) else {
+            assert_eq!(ours.is_some(), by_barrier.is_some(), "case {case}");
+            none += 1;
+            continue;
+        };
+        let d = (t - tb).abs() / (1.0 + tb);
+        worst_barrier = worst_barrier.max(d);
+        assert!(d < 1e-6, "case {case}: t {t} barrier {tb}");
+        if case % 4 == 0 {
+            let tc = clarabel(&p, Objective::MaxMargin).map(|(_, t)| t).unwrap();
+            let d = (t - tc).abs() / (1.0 + tc);
+            worst_clarabel = worst_clarabel.max(d);
+            assert!(d < 1e-6, "case {case}: t {t} clarabel {tc}");
+        }
+        if !matches!(path, Some(Path::Proximal { .. })) {
+            continue;
+        }
+        // The solution at the problem's own safety factor when it holds.
+        let mut q = p;
+        q.safety_factor = (1.0 / t.max(1e-9)).clamp(1.0, 1e9);
+        if let Ok(s) = solver.solve(&q, Objective::MaxMargin) {
+            assert!(worst_violation(&q, &s) <= 1e-9, "case {case}");
+            let (ef, em) = balance_error(&q, &s);
+            assert!(ef < 1e-9 && em < 1e-9, "case {case}: balance {ef} {em}");
+        }
+        // Warm: the same problem, then a nearby one, against cold.
+        let again = t_of(solver.safety_factor(&p).unwrap()).unwrap();
+        assert!(
+            (again - t).abs() <= 1e-9 * (1.0 + t),
+            "case {case}: warm again {again} {t}"
+        );
+        let mut q = p;
+        q.required.force *= 1.001;
+        q.required.moment *= 1.001;
+        let warm = t_of(solver.safety_factor(&q).unwrap());
+        if let Some(Path::Proximal {
+            outer, warm: true, ..
+        }) = solver.last_path()
+        {
+            warm_outer_max = warm_outer_max.max(outer);
+        }
+        let cold = t_of(safety_factor(&q).unwrap());
+        match (warm, cold) {
+            (Some(a), Some(b)) => {
+                assert!(
+                    (a - b).abs() <= 1e-9 * (1.0 + b),
+                    "case {case}: warm {a} cold {b}"
+                )
+            }
+            (a, b) => assert_eq!(a.is_some(), b.is_some(), "case {case}"),
+        }
+    }
+    eprintln!(
+        "max-margin: proximal {fast} (at most {outer_max} projections, {inner_max} Newton steps; warm at most {warm_outer_max} projections), barrier {barrier}, trivial {trivial}, no margin {none}; |t - barrier| <= {worst_barrier:.1e}, |t - clarabel| <= {worst_clarabel:.1e} (relative)"
+    );
+    // 2026-12-18: 1874 proximal, 2 barrier (a projection's Newton method
+    // not converging in 30 steps far from t*, and one rejected point).
+    assert!(fast > 1500, "too few feasible problems: {fast}");
+    assert!(
+        100 * barrier <= fast,
+        "the barrier fallback ran {barrier} times"
+    );
+}
