@@ -650,7 +650,11 @@ pub(crate) fn max_margin(
         let dt = (nt.x[SHIFT] - z[SHIFT]).abs();
         z = nt.x;
         mu = nt.lambda / sigma;
-        if dt <= (T_TOL + 2.0 * ROUND * sigma) * (1.0 + z[SHIFT]) {
+        // From a feasible `z_k` (any `k >= 1`) a step that leaves `t`
+        // where it was ends at a minimiser (else some feasible direction
+        // would lower `t + |z - z_k|^2 / (2 sigma)` below `t_k`); `z_0` (a
+        // warm start, or resting feet) need not be feasible.
+        if outer > 0 && dt <= (T_TOL + 2.0 * ROUND * sigma) * (1.0 + z[SHIFT]) {
             // The balance to the round-off of an order-one projection: `z`
             // projected onto the feasible set (sigma = 0), which moves it
             // by the last step's round-off.

@@ -81,3 +81,40 @@ fn warm_solver_and_min_torque_allocate_nothing() {
     assert!(warm > 10, "warm Newton calls: {warm}");
     assert!(torque_iterative > 0, "min-torque's barrier path ran");
 }
+
+#[test]
+fn warm_max_margin_allocates_nothing() {
+    use tripod_contact::{Path, Solver};
+    let c = cup(0.01, 3.5, 0.5);
+    let feet = [
+        foot(-0.1, -0.02, c),
+        foot(0.1, -0.02, c),
+        foot(0.0, 0.12, c),
+    ];
+    let ticks: Vec<_> = (0..20)
+        .map(|k| {
+            let com = Vec3::new(0.01 + 0.001 * k as f64, 0.04, 0.05);
+            problem(weight(0.3, com, WALL), feet, 1.0)
+        })
+        .collect();
+    let mut solver = Solver::new();
+    let mut sampler = Solver::new();
+    let mut warm = 0;
+    let allocations = allocation_counter::measure(|| {
+        for p in &ticks {
+            let _ = std::hint::black_box(solver.solve(p, Objective::MaxMargin));
+            warm += usize::from(matches!(
+                solver.last_path(),
+                Some(Path::Proximal { warm: true, .. })
+            ));
+            let _ = std::hint::black_box(sampler.safety_factor(p));
+            warm += usize::from(matches!(
+                sampler.last_path(),
+                Some(Path::Proximal { warm: true, .. })
+            ));
+        }
+    })
+    .count_total;
+    assert_eq!(allocations, 0, "allocations in the warm max-margin");
+    assert!(warm > 30, "warm proximal calls: {warm}");
+}

@@ -767,3 +767,159 @@ fn max_margin_takes_the_proximal_path() {
         "the barrier fallback ran {barrier} times"
     );
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// `s*` is homogeneous: every holding force times `a` multiplies it by
+    /// `a`; the required wrench times `a` divides it by `a` (the program is
+    /// a cone program in `(w, t)`: `t* -> t* / a`, resp. `a t*`).
+    #[test]
+    fn safety_factor_scales_with_the_holding_forces(p in problem_strategy(), a in 0.2..5.0f64) {
+        let t_of = |s: Option<SafetyFactor>| match s {
+            Some(SafetyFactor::Finite(s)) => Some(1.0 / s),
+            Some(SafetyFactor::Unlimited) => Some(0.0),
+            None => None,
+        };
+        let t = t_of(safety_factor(&p).unwrap());
+        let mut held = p;
+        for f in &mut held.feet {
+            f.contact = f.contact.with_holding(f.contact.holding() * a).unwrap();
+        }
+        let mut loaded = p;
+        loaded.required.force *= a;
+        loaded.required.moment *= a;
+        let th = t_of(safety_factor(&held).unwrap());
+        let tl = t_of(safety_factor(&loaded).unwrap());
+        match (t, th, tl) {
+            (Some(t), Some(th), Some(tl)) => {
+                prop_assert!((th * a - t).abs() <= 1e-7 * (1.0 + t), "t {t}, holding x {a}: {th}");
+                prop_assert!((tl - a * t).abs() <= 1e-7 * (1.0 + a * t), "t {t}, load x {a}: {tl}");
+            }
+            (None, None, None) => {}
+            other => prop_assert!(false, "{other:?}"),
+        }
+    }
+}
+
+/// Resting feet (no holding force), ideal feet and "holds with no holding
+/// force" (`t* = 0`, the floor `t >= 0` active) on the fast path, against
+/// the barrier method and clarabel.
+#[test]
+fn max_margin_with_resting_and_ideal_feet() {
+    use tripod_contact::{Path, Solver, safety_factor_by_barrier};
+    let rest = Contact::point(0.0, 0.6).unwrap();
+    let c = cup(0.01, 10.0, 0.5);
+    let tri = [(-0.1, -0.08), (0.12, -0.05), (0.0, 0.12)];
+    let feet = |k: [Contact; 3]| {
+        [
+            foot(tri[0].0, tri[0].1, k[0]),
+            foot(tri[1].0, tri[1].1, k[1]),
+            foot(tri[2].0, tri[2].1, k[2]),
+        ]
+    };
+    let inside = Vec3::new(0.0, 0.0, 0.05);
+    let outside = Vec3::new(0.3, 0.0, 0.05);
+    let cases = [
+        // On a floor over the support: holds with no holding force.
+        (
+            "resting feet, floor, inside",
+            problem(weight(1.0, inside, FLOOR), feet([rest; 3]), 1.5),
+            Some(0.0),
+        ),
+        (
+            "cups, floor, inside",
+            problem(weight(1.0, inside, FLOOR), feet([c; 3]), 1.5),
+            Some(0.0),
+        ),
+        // Outside: resting feet alone cannot hold; with one cup they can.
+        (
+            "resting feet, floor, outside",
+            problem(weight(1.0, outside, FLOOR), feet([rest; 3]), 1.5),
+            None,
+        ),
+        (
+            "two resting, one cup, floor, outside",
+            problem(weight(1.0, outside, FLOOR), feet([rest, rest, c]), 1.5),
+            Some(-1.0),
+        ),
+        // A wall: a resting foot, an ideal foot, cups.
+        (
+            "rest, cup, cup, wall",
+            problem(weight(0.5, inside, WALL), feet([rest, c, c]), 1.5),
+            Some(-1.0),
+        ),
+        (
+            "ideal, cup, cup, wall",
+            problem(
+                weight(0.5, inside, WALL),
+                feet([Contact::IDEAL_POINT, c, c]),
+                1.5,
+            ),
+            Some(-1.0),
+        ),
+        // An ideal foot and two resting ones on a wall: the moment of the
+        // weight about the ideal foot's point needs a pull from a resting
+        // one (all three solvers agree: no holding force suffices).
+        (
+            "ideal, rest, rest, wall",
+            problem(
+                weight(0.5, inside, WALL),
+                feet([Contact::IDEAL_POINT, rest, rest]),
+                1.5,
+            ),
+            None,
+        ),
+        (
+            "ideal, rest, rest, floor",
+            problem(
+                weight(0.5, inside, FLOOR),
+                feet([Contact::IDEAL_POINT, rest, rest]),
+                1.5,
+            ),
+            Some(0.0),
+        ),
+    ];
+    for (name, p, want) in cases {
+        let mut solver = Solver::new();
+        let ours = solver.safety_factor(&p).unwrap();
+        let path = solver.last_path();
+        let barrier = safety_factor_by_barrier(&p).unwrap();
+        let t_of = |s: Option<SafetyFactor>| match s {
+            Some(SafetyFactor::Finite(s)) => Some(1.0 / s),
+            Some(SafetyFactor::Unlimited) => Some(0.0),
+            None => None,
+        };
+        let (t, tb) = (t_of(ours), t_of(barrier));
+        let tc = clarabel(&p, Objective::MaxMargin).map(|(_, t)| t);
+        eprintln!("{name}: ours {t:?} ({path:?}), barrier {tb:?}, clarabel {tc:?}");
+        match want {
+            None => assert!(t.is_none() && tb.is_none(), "{name}"),
+            Some(w) => {
+                let (t, tb, tc) = (t.unwrap(), tb.unwrap(), tc.unwrap());
+                if w == 0.0 {
+                    assert_eq!(ours, Some(SafetyFactor::Unlimited), "{name}");
+                } else {
+                    assert!(t > 1e-6, "{name}: t {t}");
+                }
+                assert!(
+                    (t - tb).abs() < 1e-6 * (1.0 + tb),
+                    "{name}: {t} barrier {tb}"
+                );
+                assert!(
+                    (t - tc).abs() < 1e-6 * (1.0 + tc),
+                    "{name}: {t} clarabel {tc}"
+                );
+                assert!(
+                    matches!(path, Some(Path::Proximal { .. }) | Some(Path::ClosedForm)),
+                    "{name}: {path:?}"
+                );
+                if let Ok(s) = solve(&p, Objective::MaxMargin) {
+                    assert!(worst_violation(&p, &s) <= 1e-9, "{name}");
+                    let (ef, em) = balance_error(&p, &s);
+                    assert!(ef < 1e-9 && em < 1e-9, "{name}: balance {ef} {em}");
+                }
+            }
+        }
+    }
+}
