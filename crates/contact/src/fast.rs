@@ -531,9 +531,10 @@ fn newton_lifted(
             break;
         }
         // The round-off of `A P(q)`: `q = y0 + A' l` is of order `sigma`.
-        // Converged at `tol`, or where the steps stall within `ROUND |q|`.
+        // Converged at `tol`, or where the steps stall within `10 tol +
+        // ROUND |q|`.
         let q_norm = (y0 + a.transpose() * l).norm();
-        let stalled = step > 0 && gn > 0.5 * gn_prev && gn <= tol + ROUND * q_norm;
+        let stalled = step > 0 && gn > 0.5 * gn_prev && gn <= 10.0 * tol + ROUND * q_norm;
         if gn <= tol + 0.01 * ROUND * q_norm || stalled {
             return Newton {
                 x: z,
@@ -591,7 +592,9 @@ fn newton_lifted(
     }
 }
 
-/// The most proximal steps of [`max_margin`].
+/// The most retries of a failed projection with a smaller `sigma`.
+const MAX_RETRIES: usize = 2;
+/// The most proximal steps of [`max_margin`] (retries included).
 pub(crate) const MAX_OUTER: usize = 16;
 /// The first proximal parameter of a cold start (scaled: `t` in multiples
 /// of the holding forces, forces over `fs`).
@@ -637,6 +640,7 @@ pub(crate) fn max_margin(
     let mut mu = *mu0;
     let mut sigma = sigma0;
     let mut inner = 0;
+    let mut retries = 0;
     let bn = b.norm();
     for outer in 0..MAX_OUTER {
         let mut y0 = z;
@@ -645,6 +649,13 @@ pub(crate) fn max_margin(
         let nt = newton_lifted(a, b, sets, &y0, mu * sigma, tol);
         inner += nt.steps;
         if !nt.converged || !nt.x.iter().all(|v| v.is_finite()) {
+            // A step too long for the projection's Newton method: once
+            // (twice) more from the same point with a tenth of `sigma`.
+            if retries < MAX_RETRIES && sigma > SIGMA0 {
+                retries += 1;
+                sigma = (sigma / 10.0).max(SIGMA0);
+                continue;
+            }
             return None;
         }
         let dt = (nt.x[SHIFT] - z[SHIFT]).abs();

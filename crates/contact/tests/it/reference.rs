@@ -688,6 +688,9 @@ fn max_margin_takes_the_proximal_path() {
     let mut worst_clarabel: Real = 0.0;
     for case in 0..2000 {
         let p = strategy.new_tree(&mut runner).unwrap().current();
+        if std::env::var("MMCASE").is_ok_and(|c| c != case.to_string()) {
+            continue;
+        }
         let mut solver = Solver::new();
         let ours = t_of(solver.safety_factor(&p).unwrap());
         let path = solver.last_path();
