@@ -10,7 +10,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tripod_contact::{
     Body, Contact, ContactProblem, Foot, Holding, Objective, Path, Solver, SuctionCup, Vec2, Vec3,
-    Wrench3, required_wrench, solve,
+    Wrench3, required_wrench, safety_factor, solve,
 };
 use tripod_sim::{Controller, Tick, TickData, tick};
 
@@ -93,6 +93,9 @@ fn tag(p: &ContactProblem, o: Objective) -> String {
         (Ok(_), Some(Path::Newton { steps, .. })) => format!("newton {steps} steps"),
         (Ok(_), Some(Path::ClosedForm)) => "closed form".into(),
         (Ok(_), Some(Path::Barrier)) => "barrier".into(),
+        (Ok(_), Some(Path::Proximal { outer, inner, .. })) => {
+            format!("proximal {outer} projections, {inner} newton steps")
+        }
         (Ok(_), _) => "trivial".into(),
     }
 }
@@ -143,22 +146,31 @@ fn cycle(c: &mut Criterion) {
             ("min-norm", Objective::MinNorm),
             ("max-margin", Objective::MaxMargin),
         ] {
-            // max-margin runs the barrier (about 1 ms): every 50th tick.
-            let ps: Vec<ContactProblem> = match o {
-                Objective::MaxMargin => all.iter().step_by(50).copied().collect(),
-                _ => all.clone(),
-            };
+            let ps = all.clone();
             // Per-tick paths (cold and warm), and the hardest tick for the
             // warm solver.
             let mut s = Solver::new();
             let (mut cold_newton, mut warm_newton, mut falls, mut hard, mut hard_steps) =
                 (0, 0, 0, 0, 0);
+            let (mut projections, mut inner_steps) = (0, 0);
             for (k, p) in ps.iter().enumerate() {
                 let mut c = Solver::new();
                 let _ = c.solve(p, o);
-                cold_newton += usize::from(matches!(c.last_path(), Some(Path::Newton { .. })));
+                cold_newton += usize::from(matches!(
+                    c.last_path(),
+                    Some(Path::Newton { .. } | Path::Proximal { .. })
+                ));
                 falls += usize::from(s.solve(p, o).is_err());
-                if let Some(Path::Newton { steps, .. }) = s.last_path() {
+                // Newton steps (min-norm) or projections (max-margin).
+                let steps = match s.last_path() {
+                    Some(Path::Newton { steps, .. }) => Some(steps),
+                    Some(Path::Proximal { outer, inner, .. }) => {
+                        (projections, inner_steps) = (projections + outer, inner_steps + inner);
+                        Some(outer)
+                    }
+                    _ => None,
+                };
+                if let Some(steps) = steps {
                     warm_newton += 1;
                     if steps >= hard_steps {
                         (hard, hard_steps) = (k, steps);
@@ -166,9 +178,14 @@ fn cycle(c: &mut Criterion) {
                 }
             }
             eprintln!(
-                "cycle {name} {oname}: {} ticks, newton {cold_newton} cold / {warm_newton} warm, {falls} falls, hardest warm tick {hard} ({hard_steps} steps)",
+                "cycle {name} {oname}: {} ticks, newton or proximal {cold_newton} cold / {warm_newton} warm, {falls} falls, hardest warm tick {hard} ({hard_steps} steps or projections)",
                 ps.len()
             );
+            if o == Objective::MaxMargin {
+                eprintln!(
+                    "  warm max-margin: {projections} projections, {inner_steps} newton steps in all"
+                );
+            }
             let label = format!("{name} {oname}");
             g.bench_function(format!("{label} cold cycle"), |b| {
                 b.iter(|| {
@@ -185,6 +202,25 @@ fn cycle(c: &mut Criterion) {
                     }
                 })
             });
+            if o == Objective::MaxMargin {
+                // What a caller that solves min-norm for the wrenches calls
+                // per sample for the safety factor: cold and warm.
+                g.bench_function(format!("{name} safety_factor cold cycle"), |b| {
+                    b.iter(|| {
+                        for p in &ps {
+                            let _ = black_box(safety_factor(black_box(p)));
+                        }
+                    })
+                });
+                g.bench_function(format!("{name} safety_factor warm cycle"), |b| {
+                    b.iter(|| {
+                        let mut s = Solver::new();
+                        for p in &ps {
+                            let _ = black_box(s.safety_factor(black_box(p)));
+                        }
+                    })
+                });
+            }
             if hard > 0 {
                 let mut before = Solver::new();
                 for p in &ps[..hard] {

@@ -501,7 +501,7 @@ fn phi_lifted(
     z: &mut VecN,
     jac: &mut LiftJac,
 ) -> Real {
-    let q = y0 + a.transpose() * l;
+    let q = y0 + a.tr_mul(l);
     project_lifted(sets, &q, z, jac);
     q.dot(z) - 0.5 * z.norm_squared() - b.dot(l)
 }
@@ -533,7 +533,7 @@ fn newton_lifted(
         // The round-off of `A P(q)`: `q = y0 + A' l` is of order `sigma`.
         // Converged at `tol`, or where the steps stall within `10 tol +
         // ROUND |q|`.
-        let q_norm = (y0 + a.transpose() * l).norm();
+        let q_norm = (y0 + a.tr_mul(&l)).norm();
         let stalled = step > 0 && gn > 0.5 * gn_prev && gn <= 10.0 * tol + ROUND * q_norm;
         if gn <= tol + 0.01 * ROUND * q_norm || stalled {
             return Newton {
@@ -573,7 +573,7 @@ fn newton_lifted(
                 l = ln;
                 f0 = f;
                 z = zt;
-                jac = jt;
+                std::mem::swap(&mut jac, &mut jt);
                 accepted = true;
                 break;
             }
@@ -669,12 +669,14 @@ pub(crate) fn max_margin(
             // The balance to the round-off of an order-one projection: `z`
             // projected onto the feasible set (sigma = 0), which moves it
             // by the last step's round-off.
-            let polish = newton_lifted(a, b, sets, &z, Vec6::zeros(), tol);
-            inner += polish.steps;
-            if !polish.converged || !polish.x.iter().all(|v| v.is_finite()) {
-                return None;
+            if (a * z - b).norm() > tol {
+                let polish = newton_lifted(a, b, sets, &z, Vec6::zeros(), tol);
+                inner += polish.steps;
+                if !polish.converged || !polish.x.iter().all(|v| v.is_finite()) {
+                    return None;
+                }
+                z = polish.x;
             }
-            let z = polish.x;
             return Some(Prox {
                 z,
                 mu,

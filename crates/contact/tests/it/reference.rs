@@ -688,9 +688,6 @@ fn max_margin_takes_the_proximal_path() {
     let mut worst_clarabel: Real = 0.0;
     for case in 0..2000 {
         let p = strategy.new_tree(&mut runner).unwrap().current();
-        if std::env::var("MMCASE").is_ok_and(|c| c != case.to_string()) {
-            continue;
-        }
         let mut solver = Solver::new();
         let ours = t_of(solver.safety_factor(&p).unwrap());
         let path = solver.last_path();
@@ -762,13 +759,9 @@ fn max_margin_takes_the_proximal_path() {
     eprintln!(
         "max-margin: proximal {fast} (at most {outer_max} projections, {inner_max} Newton steps; warm at most {warm_outer_max} projections), barrier {barrier}, trivial {trivial}, no margin {none}; |t - barrier| <= {worst_barrier:.1e}, |t - clarabel| <= {worst_clarabel:.1e} (relative)"
     );
-    // 2026-12-18: 1874 proximal, 2 barrier (a projection's Newton method
-    // not converging in 30 steps far from t*, and one rejected point).
+    // 2026-12-18: 1876 proximal, none on the barrier.
     assert!(fast > 1500, "too few feasible problems: {fast}");
-    assert!(
-        100 * barrier <= fast,
-        "the barrier fallback ran {barrier} times"
-    );
+    assert_eq!(barrier, 0);
 }
 
 proptest! {
