@@ -339,6 +339,20 @@ impl Radii {
         n0.max(0.0)
     }
 
+    /// The slope `dN/dn0` on segment `k` (`k` breakpoints of [`Radii::breaks`]
+    /// at or below `n0`): 0 at the apex, then `1 / (1 + sum c_j^2)` over the
+    /// groups still clipped.
+    fn slope(&self, k: usize) -> Real {
+        if k == 0 {
+            return 0.0;
+        }
+        let mut den = 1.0;
+        for &j in &self.order[k - 1..self.ng] {
+            den += self.c[j] * self.c[j];
+        }
+        1.0 / den
+    }
+
     /// The loads `n0` at which `N(n0)` changes slope (at most four).
     fn breaks(&self) -> ([Real; 4], usize) {
         let ng = self.ng;
@@ -395,8 +409,12 @@ fn project_lifted(sets: &[FootSet; 3], y: &VecN, z: &mut VecN, jac: &mut LiftJac
     let mut radii = [Radii::default(); 3];
     let mut yfz = [0.0; 3];
     let mut h = [0.0; 3];
-    let mut cand = [0.0; 13];
-    let mut nc = 0;
+    // The events of the walk: (t, foot, segment of N_i after t).
+    let mut ev = [(0.0, 0usize, 0usize); 12];
+    let mut ne = 0;
+    // Per foot, the segment of N_i(n0) at t = 0+ (the number of its
+    // breakpoints at or below n0) and the breakpoints.
+    let mut seg = [0usize; 3];
     for (i, set) in sets.iter().enumerate() {
         if !(set.on && set.limited) {
             continue;
@@ -406,56 +424,54 @@ fn project_lifted(sets: &[FootSet; 3], y: &VecN, z: &mut VecN, jac: &mut LiftJac
         h[i] = set.h;
         if h[i] > 0.0 {
             let (br, nb) = radii[i].breaks();
-            for &b in &br[..nb] {
+            for (j, &b) in br[..nb].iter().enumerate() {
                 let t = (b - yfz[i]) / h[i];
                 if t > 0.0 && t.is_finite() {
-                    cand[nc] = t;
-                    nc += 1;
+                    ev[ne] = (t, i, j + 1);
+                    ne += 1;
+                } else {
+                    seg[i] = j + 1;
                 }
             }
         }
     }
-    let g = |t: Real| -> Real {
-        let mut v = t - tau;
-        for i in 0..3 {
-            if h[i] > 0.0 {
-                let n0 = yfz[i] + t * h[i];
-                v -= h[i] * (radii[i].n(n0) - n0);
-            }
-        }
-        v
-    };
-    // Insertion sort of the (at most 13) candidates.
-    for a in 1..nc {
-        let mut b = a;
-        while b > 0 && cand[b - 1] > cand[b] {
-            cand.swap(b - 1, b);
-            b -= 1;
+    // G(0) exactly; then G is linear between events, with slope dG/dt = 1
+    // + sum_i h_i^2 (1 - a_i), a_i the slope of N_i on its segment.
+    let mut g0 = -tau;
+    for i in 0..3 {
+        if h[i] > 0.0 {
+            g0 -= h[i] * (radii[i].n(yfz[i]) - yfz[i]);
         }
     }
-    let g0 = g(0.0);
     let t = if g0 >= 0.0 {
         0.0
     } else {
+        for a in 1..ne {
+            let mut b = a;
+            while b > 0 && ev[b - 1].0 > ev[b].0 {
+                ev.swap(b - 1, b);
+                b -= 1;
+            }
+        }
+        let mut slope_part = [0.0; 3];
+        for i in 0..3 {
+            if h[i] > 0.0 {
+                slope_part[i] = h[i] * h[i] * (1.0 - radii[i].slope(seg[i]));
+            }
+        }
         let (mut ta, mut ga) = (0.0, g0);
         let mut root = None;
-        for &tb in &cand[..nc] {
-            if tb <= ta {
-                continue;
-            }
-            let gb = g(tb);
+        for &(te, i, k) in &ev[..ne] {
+            let sl = 1.0 + slope_part.iter().sum::<Real>();
+            let gb = ga + sl * (te - ta);
             if gb >= 0.0 {
-                root = Some(ta - ga * (tb - ta) / (gb - ga));
+                root = Some(ta - ga / sl);
                 break;
             }
-            (ta, ga) = (tb, gb);
+            (ta, ga) = (te, gb);
+            slope_part[i] = h[i] * h[i] * (1.0 - radii[i].slope(k));
         }
-        root.unwrap_or_else(|| {
-            // Beyond the last breakpoint G is linear with slope >= 1.
-            let tb = ta + 1.0 + ta.abs();
-            let gb = g(tb);
-            ta - ga * (tb - ta) / (gb - ga)
-        })
+        root.unwrap_or_else(|| ta - ga / (1.0 + slope_part.iter().sum::<Real>()))
     };
     let t = t.max(0.0);
     let mut s = *sets;
@@ -688,4 +704,139 @@ pub(crate) fn max_margin(
         sigma = (sigma * 10.0).min(SIGMA_MAX);
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator (no dev-dependency needed here).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> Real {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as Real) / ((1u64 << 53) as Real)
+        }
+        fn range(&mut self, lo: Real, hi: Real) -> Real {
+            lo + (hi - lo) * self.next()
+        }
+    }
+
+    fn random_sets(r: &mut Lcg) -> [FootSet; 3] {
+        let mut sets = [FootSet::default(); 3];
+        for (i, s) in sets.iter_mut().enumerate() {
+            s.on = true;
+            s.limited = i < 2 || r.next() < 0.5;
+            s.h = if r.next() < 0.2 {
+                0.0
+            } else {
+                r.range(0.05, 1.0)
+            };
+            s.groups[0] = (0, 2, r.range(0.3, 0.9));
+            s.groups[1] = (3, 2, r.range(0.2, 1.5));
+            s.groups[2] = (5, 1, r.range(0.1, 0.8));
+            s.ng = 1 + (r.next() * 3.0) as usize % 3;
+        }
+        sets
+    }
+
+    fn random_y(r: &mut Lcg) -> VecN {
+        let mut y = VecN::zeros();
+        for k in 0..NV {
+            y[k] = r.range(-1.0, 1.0);
+        }
+        y[SHIFT] = r.range(-2.0, 1.0);
+        y
+    }
+
+    /// `(t - tau)^2 / 2 + sum_i dist(y_i, K_i(t))^2 / 2` by the per-foot
+    /// projection at fixed `t`.
+    fn lifted_cost(sets: &[FootSet; 3], y: &VecN, t: Real) -> Real {
+        let mut f = 0.5 * (t - y[SHIFT]).powi(2);
+        for (i, set) in sets.iter().enumerate() {
+            let mut s = *set;
+            s.h *= t;
+            let mut yb = [0.0; 6];
+            yb.copy_from_slice(&y.as_slice()[6 * i..6 * i + 6]);
+            let mut zb = [0.0; 6];
+            let mut j = Mat6::zeros();
+            project(&s, &yb, &mut zb, &mut j);
+            f += 0.5
+                * yb.iter()
+                    .zip(&zb)
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<Real>();
+        }
+        f
+    }
+
+    /// The lifted projection's `t` against a golden-section minimisation
+    /// of the (convex) cost over `t >= 0`, and its Jacobian against central
+    /// differences.
+    #[test]
+    fn lifted_projection_matches_golden_section_and_differences() {
+        let mut r = Lcg(20261218);
+        let mut checked_jac = 0;
+        for _ in 0..400 {
+            let sets = random_sets(&mut r);
+            let y = random_y(&mut r);
+            let mut z = VecN::zeros();
+            let mut jac = LiftJac::zeros();
+            project_lifted(&sets, &y, &mut z, &mut jac);
+            let (mut lo, mut hi) = (0.0, 50.0);
+            let g = 0.5 * (5.0_f64.sqrt() - 1.0);
+            for _ in 0..200 {
+                let a = hi - g * (hi - lo);
+                let b = lo + g * (hi - lo);
+                if lifted_cost(&sets, &y, a) <= lifted_cost(&sets, &y, b) {
+                    hi = b;
+                } else {
+                    lo = a;
+                }
+            }
+            let t = 0.5 * (lo + hi);
+            assert!((z[SHIFT] - t).abs() < 1e-7, "t {} golden {t}", z[SHIFT]);
+            // The optimality of the exact t: the cost is no lower nearby.
+            let f = lifted_cost(&sets, &y, z[SHIFT]);
+            for d in [1e-6, -1e-6] {
+                let tt = (z[SHIFT] + d).max(0.0);
+                assert!(lifted_cost(&sets, &y, tt) >= f - 1e-14);
+            }
+            // Jacobian: blockdiag(J_i) + w w' / d against differences.
+            let mut full = SMatrix::<Real, NV, NV>::zeros();
+            for i in 0..3 {
+                full.fixed_view_mut::<6, 6>(6 * i, 6 * i)
+                    .copy_from(&jac.feet[i]);
+            }
+            if jac.coupled {
+                full += jac.w * jac.w.transpose() / jac.d;
+            }
+            let h = 1e-7;
+            let mut worst: Real = 0.0;
+            for k in 0..18 {
+                let (mut yp, mut ym) = (y, y);
+                yp[k] += h;
+                ym[k] -= h;
+                let (mut zp, mut zm) = (VecN::zeros(), VecN::zeros());
+                let mut jj = LiftJac::zeros();
+                project_lifted(&sets, &yp, &mut zp, &mut jj);
+                project_lifted(&sets, &ym, &mut zm, &mut jj);
+                for m in 0..18 {
+                    let fd = (zp[m] - zm[m]) / (2.0 * h);
+                    worst = worst.max((fd - full[(m, k)]).abs());
+                }
+            }
+            // Agreement away from a kink (where the differences straddle
+            // two pieces of the piecewise-smooth projection).
+            checked_jac += usize::from(worst < 1e-6);
+        }
+        eprintln!("Jacobian within 1e-6 of the differences at {checked_jac} of 400 points");
+        assert!(
+            checked_jac >= 390,
+            "Jacobians agreeing: {checked_jac} of 400"
+        );
+    }
 }
