@@ -27,11 +27,15 @@
 //! the closed-form minimum-norm balance when it meets every limit (most
 //! instants); with a limit active a semismooth Newton method on the six
 //! balance multipliers, each step an exact projection onto the feet's cones
-//! and a 6 x 6 Cholesky (at most 30 steps); a primal log-barrier
-//! interior-point method with a phase I for `max-margin`, to classify a
-//! fall, and as the Newton method's fallback. [`Solver`] keeps the last
-//! multipliers and starts the next call from them (the control tick's
-//! warm start). The general conic solver `clarabel` solves the same
+//! and a 6 x 6 Cholesky (at most 30 steps); for `max-margin` a proximal
+//! point iteration whose every step is a Euclidean projection onto the
+//! balance and the feet's cones lifted by `t` (the same dual Newton method,
+//! the feet coupled through the scalar `t` only); a primal log-barrier
+//! interior-point method with a phase I to classify a fall, and as the
+//! fallback of both. [`Solver`] keeps the last multipliers (and the last
+//! `max-margin` optimum) and starts the next call from them (the control
+//! tick's warm start; [`Solver::safety_factor`] for a caller that wants
+//! `s*` beside a `min-norm` solve). The general conic solver `clarabel` solves the same
 //! programs in the tests as the reference.
 //!
 //! # Dependencies

@@ -955,11 +955,14 @@ enum Margin {
 
 /// A contact solver that keeps the last solution's balance multipliers to
 /// start the next call from (a controller calls it once per tick with a
-/// problem close to the last one). Allocation-free, `Copy`, about 90
+/// problem close to the last one). Allocation-free, `Copy`, about 330
 /// bytes of state: one per robot, kept across ticks. After a tick with a
 /// limit active the next call starts with the Newton method from those
 /// multipliers (no factorisation); after one without, with the closed form
-/// (one 6 x 6 Cholesky), then the Newton method from the multipliers. A
+/// (one 6 x 6 Cholesky), then the Newton method from the multipliers.
+/// `max-margin` ([`Solver::solve`] with [`Objective::MaxMargin`], or
+/// [`Solver::safety_factor`]) keeps its own last optimum, multipliers and
+/// proximal parameter and starts the proximal iteration from them. A
 /// change of the feet on the surface (a phase boundary) starts cold.
 ///
 /// [`Solver::solve`] gives the same results as [`solve`] (the same optimum to
@@ -1367,12 +1370,13 @@ fn foot_sets(p: &ContactProblem, s: &Setup, theta: Real) -> [FootSet; MAX_FEET] 
 /// Shares the required wrench among the feet on the surface under
 /// `objective`, within every foot's limits at the problem's safety factor.
 ///
-/// The closed-form minimum-norm balance is returned when it meets every
-/// limit; otherwise a semismooth Newton method on the six balance
-/// multipliers runs, and the barrier method when that does not converge in
-/// 30 steps, for `max-margin` and to classify a fall (`docs/stability.md`,
-/// section 4). A cold call: [`Solver`] starts from the previous solution.
-/// Allocates nothing.
+/// `min-norm`: the closed-form minimum-norm balance is returned when it
+/// meets every limit; otherwise a semismooth Newton method on the six
+/// balance multipliers runs. `max-margin`: a proximal point iteration of
+/// such projections (lifted by `t`). The barrier method runs when either
+/// does not converge within its bounds, and to classify a fall
+/// (`docs/stability.md`, section 4). A cold call: [`Solver`] starts from
+/// the previous solution. Allocates nothing.
 ///
 /// Fails with [`Error::NonFinite`] or [`Error::Parameter`] for bad input,
 /// [`Error::NoContact`] when no foot is on the surface but a wrench is
@@ -1400,7 +1404,8 @@ pub fn solve(p: &ContactProblem, objective: Objective) -> Result<Solution, Error
 /// The robot's safety factor `s*` alone (the [`Objective::MaxMargin`]
 /// program), whatever the problem's own safety factor: `Ok(None)` when no
 /// holding force would do (the balance has no solution, or resting feet
-/// cannot hold it).
+/// cannot hold it). A cold call of [`Solver::safety_factor`] (the proximal
+/// point path, the barrier method as its fallback).
 ///
 /// Fails with [`Error::NonFinite`] or [`Error::Parameter`] for bad input.
 pub fn safety_factor(p: &ContactProblem) -> Result<Option<SafetyFactor>, Error> {
