@@ -710,6 +710,15 @@ pub(crate) fn max_margin(
 mod tests {
     use super::*;
 
+    /// The `Solver` a controller keeps per robot stays small (its docs say
+    /// how small).
+    #[test]
+    fn solver_state_is_small() {
+        let n = std::mem::size_of::<crate::Solver>();
+        eprintln!("Solver: {n} bytes");
+        assert!(n <= 320, "Solver is {n} bytes");
+    }
+
     /// A small deterministic generator (no dev-dependency needed here).
     struct Lcg(u64);
     impl Lcg {

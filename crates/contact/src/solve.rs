@@ -955,7 +955,7 @@ enum Margin {
 
 /// A contact solver that keeps the last solution's balance multipliers to
 /// start the next call from (a controller calls it once per tick with a
-/// problem close to the last one). Allocation-free, `Copy`, about 330
+/// problem close to the last one). Allocation-free, `Copy`, about 300
 /// bytes of state: one per robot, kept across ticks. After a tick with a
 /// limit active the next call starts with the Newton method from those
 /// multipliers (no factorisation); after one without, with the closed form

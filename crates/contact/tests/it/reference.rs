@@ -684,6 +684,7 @@ fn max_margin_takes_the_proximal_path() {
     };
     let (mut fast, mut barrier, mut none, mut trivial) = (0, 0, 0, 0);
     let (mut outer_max, mut inner_max, mut warm_outer_max) = (0, 0, 0);
+    let (mut outer_sum, mut inner_sum) = (0, 0);
     let mut worst_barrier: Real = 0.0;
     let mut worst_clarabel: Real = 0.0;
     for case in 0..2000 {
@@ -697,6 +698,7 @@ fn max_margin_takes_the_proximal_path() {
                 fast += 1;
                 outer_max = outer_max.max(outer);
                 inner_max = inner_max.max(inner);
+                (outer_sum, inner_sum) = (outer_sum + outer, inner_sum + inner);
             }
             Some(Path::Barrier) => {
                 barrier += 1;
@@ -757,7 +759,7 @@ fn max_margin_takes_the_proximal_path() {
         }
     }
     eprintln!(
-        "max-margin: proximal {fast} (at most {outer_max} projections, {inner_max} Newton steps; warm at most {warm_outer_max} projections), barrier {barrier}, trivial {trivial}, no margin {none}; |t - barrier| <= {worst_barrier:.1e}, |t - clarabel| <= {worst_clarabel:.1e} (relative)"
+        "max-margin: proximal {fast} (at most {outer_max} projections, {inner_max} Newton steps, {outer_sum} and {inner_sum} in all; warm at most {warm_outer_max} projections), barrier {barrier}, trivial {trivial}, no margin {none}; |t - barrier| <= {worst_barrier:.1e}, |t - clarabel| <= {worst_clarabel:.1e} (relative)"
     );
     // 2026-12-18: 1876 proximal, none on the barrier.
     assert!(fast > 1500, "too few feasible problems: {fast}");
