@@ -1,4 +1,4 @@
-//! The fast `min-norm` solver: a semismooth Newton method on the six
+//! The fast solvers: `min-norm` by a semismooth Newton method on the six
 //! balance multipliers (`docs/stability.md`, section 4, "The solvers").
 //!
 //! In the scaled unknowns `x` the program is `min |x|^2 / 2` subject to `A x
@@ -18,6 +18,12 @@
 //! so the projection is the 1-D convex piecewise-quadratic problem `min_{N >=
 //! 0} (N - n0)^2 + sum_j max(0, r_j - c_j N)^2`, solved exactly over its (at
 //! most three) breakpoints `r_j / c_j`.
+//!
+//! `max-margin` ([`max_margin`]): the proximal point iteration `z_{k+1} =
+//! P_F(z_k - sigma_k e_t)` on the LP `min t` over the balance and the feet's
+//! sets lifted by `t`; each step is the same dual Newton method with the
+//! lifted projection ([`project_lifted`]: `t` from a piecewise-linear
+//! scalar equation, exactly), section 4 item 3 of `docs/stability.md`.
 
 use crate::Real;
 use crate::program::{NV, Rows, SHIFT, Vec6, VecN};

@@ -645,7 +645,8 @@ fn lifted_sets(p: &ContactProblem, s: &Setup) -> ([FootSet; MAX_FEET], Real) {
 }
 
 /// The smallest `u` at which the least-norm balance `x` meets every limit
-/// (ignoring the resting feet): the cold start's `u`, above `u*`.
+/// of the adhesive feet: the cold start's `u` (an upper bound on `u*` when
+/// `x` meets the resting feet's limits too).
 fn margin_start(sets: &[FootSet; MAX_FEET], x: &VecN) -> Real {
     let mut u: Real = 0.0;
     for (i, f) in sets.iter().enumerate() {
@@ -1122,6 +1123,7 @@ impl Solver {
         match self.margin(p) {
             Margin::NoFoot => {
                 if p.required.force.norm() + p.required.moment.norm() > 0.0 {
+                    self.path = None;
                     return Err(Error::NoContact);
                 }
                 Ok(Solution {
