@@ -23,7 +23,7 @@ use crate::Real;
 use crate::program::{NV, Rows, Vec6, VecN};
 use nalgebra::SMatrix;
 
-type Mat6 = SMatrix<Real, 6, 6>;
+pub(crate) type Mat6 = SMatrix<Real, 6, 6>;
 
 /// The most Newton steps the fast method takes before the barrier method
 /// takes over.
@@ -144,7 +144,12 @@ fn project(set: &FootSet, y: &[Real; 6], z: &mut [Real; 6], jac: &mut Mat6) {
 
 /// The projection of `y` onto `K` (all feet) and, when `jac` is given, the
 /// per-foot Jacobians.
-fn project_all(sets: &[FootSet; 3], y: &VecN, z: &mut VecN, jac: Option<&mut [Mat6; 3]>) {
+pub(crate) fn project_all(
+    sets: &[FootSet; 3],
+    y: &VecN,
+    z: &mut VecN,
+    jac: Option<&mut [Mat6; 3]>,
+) {
     let mut scratch = [Mat6::zeros(); 3];
     let jacs = match jac {
         Some(j) => j,

@@ -65,6 +65,7 @@
 
 mod balance;
 mod fast;
+mod fast_torque;
 mod model;
 mod program;
 mod solve;
@@ -74,7 +75,7 @@ pub use model::{Contact, Holding, Pad, SuctionCup, safety};
 pub use solve::{
     ContactProblem, Fall, FallMode, Foot, FootResult, LegTorque, MAX_FEET, MIN_TORQUE_DELTA,
     Objective, Path, Quantity, SafetyFactor, Solution, Solver, safety_factor, solve,
-    solve_min_torque,
+    solve_min_torque, solve_min_torque_barrier,
 };
 pub use tripod_geometry::{Matrix2, Real, Vec2, Vec3};
 

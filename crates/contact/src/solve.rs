@@ -2,6 +2,7 @@
 //! sections 4 and 5).
 
 use crate::fast::{self, FootSet};
+use crate::fast_torque;
 use crate::program::{
     Cone, LeastNorm, MatN, NV, Program, Rows, SHIFT, Vec6, VecN, least_norm, least_norm_cholesky,
 };
@@ -855,6 +856,8 @@ pub struct Solver {
     /// The feet on the surface there: a warm start needs the same.
     feet: [bool; MAX_FEET],
     path: Option<Path>,
+    /// `min-torque`'s warm start ([`Solver::solve_min_torque`]).
+    torque: fast_torque::Warm,
 }
 
 impl Solver {
@@ -865,6 +868,11 @@ impl Solver {
             active: false,
             feet: [false; MAX_FEET],
             path: None,
+            torque: fast_torque::Warm {
+                nu: None,
+                active: false,
+                feet: [false; MAX_FEET],
+            },
         }
     }
 
@@ -1184,93 +1192,255 @@ pub fn solve_min_torque(
     p: &ContactProblem,
     legs: &[LegTorque; MAX_FEET],
 ) -> Result<Solution, Error> {
-    check(p)?;
-    for (f, l) in p.feet.iter().zip(legs) {
-        if f.in_contact
-            && !(l.jacobian.iter().all(|v| v.is_finite()) && l.torque.iter().all(|v| v.is_finite()))
+    Solver::new().solve_min_torque(p, legs)
+}
+
+/// [`solve_min_torque`] with the barrier method on every limit-active
+/// problem (no Newton method): the reference of the tests and the bench.
+#[doc(hidden)]
+pub fn solve_min_torque_barrier(
+    p: &ContactProblem,
+    legs: &[LegTorque; MAX_FEET],
+) -> Result<Solution, Error> {
+    Solver::new().min_torque_inner(p, legs, false)
+}
+
+/// The balance residual (N, N m) above which `min-torque`'s Newton answer
+/// goes to the barrier method (its round-off, `eps |A' lambda + G' mu|`,
+/// is larger where the torque multipliers are).
+const MIN_TORQUE_BALANCE: Real = 5e-10;
+
+impl Solver {
+    /// Like [`solve_min_torque`], started from the previous call's
+    /// multipliers when a limit was active there and the same feet are on
+    /// the surface (the Newton method on the balance and torque
+    /// multipliers, `docs/stability.md`, section 4); [`Solver::last_path`]
+    /// tells the path. Allocates nothing.
+    ///
+    /// # Errors
+    /// Those of [`solve_min_torque`].
+    pub fn solve_min_torque(
+        &mut self,
+        p: &ContactProblem,
+        legs: &[LegTorque; MAX_FEET],
+    ) -> Result<Solution, Error> {
+        self.path = None;
+        let r = self.min_torque_inner(p, legs, true);
+        if r.is_err() {
+            self.torque.nu = None;
+            self.torque.active = false;
+        }
+        r
+    }
+
+    /// `min-torque` with a limit active by the Newton method from the
+    /// stored multipliers, with no factorisation: `None` when there are
+    /// none, it does not converge, or no limit is active at its optimum
+    /// (then the closed form is the answer).
+    fn warm_min_torque(
+        &mut self,
+        p: &ContactProblem,
+        legs: &[LegTorque; MAX_FEET],
+    ) -> Option<Solution> {
+        let s = setup_rows(p, Variant::default(), Factor::None);
+        if s.n == 0 {
+            return None;
+        }
+        let (g, t, w) = torque_map(&s, legs);
+        let sc = (2.0 * w / MIN_TORQUE_DELTA).sqrt();
+        let (l0, m0) = self.torque.start([s.p0.x, s.p0.y], s.fs, sc, feet_on(p))?;
+        let theta = 1.0 / p.safety_factor;
+        let sets = foot_sets(p, &s, theta);
+        let nt = fast_torque::newton(&s.ln.rows, &s.ln.rows_b, &g, &t, sc, &sets, l0, m0);
+        if !nt.converged
+            || !nt.clipped
+            || nt.balance * s.fs > MIN_TORQUE_BALANCE
+            || !nt.x.iter().all(|v| v.is_finite())
         {
-            return Err(Error::NonFinite {
-                what: "leg Jacobian or torque",
-            });
+            return None;
         }
-    }
-    let s = setup(p, Variant::default());
-    if s.n == 0 {
-        return Solver::new().solve(p, Objective::MinNorm);
-    }
-    if let Some(fall) = unbalanced(p, &s) {
-        return Err(Error::Falls(fall));
-    }
-    let theta = 1.0 / p.safety_factor;
-    let (g, t, w) = torque_map(&s, legs);
-    // The balance's null space: P = I - sum_k r_k r_k' / |r_k|^2 over the
-    // kept (orthogonal) rows, on the active unknowns.
-    let mut proj = MatN::zeros();
-    for k in 0..NV {
-        if s.active[k] {
-            proj[(k, k)] = 1.0;
+        let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
+        if !meets(&prog, &nt.x) {
+            return None;
         }
+        self.path = Some(Path::Newton {
+            steps: nt.steps,
+            warm: true,
+        });
+        self.torque.store(
+            [s.p0.x, s.p0.y],
+            s.fs,
+            sc,
+            &nt.lambda,
+            &nt.mu,
+            feet_on(p),
+            true,
+        );
+        let (feet, residual) = results(p, &s, &nt.x);
+        Some(Solution {
+            feet,
+            residual,
+            line_moment: line_moment(p, &s),
+            safety_factor: None,
+            iterative: true,
+        })
     }
-    for r in 0..6 {
-        if s.ln.dropped[r] {
-            continue;
+
+    /// The cold (or, after a failed warm call, warm) Newton method of
+    /// `min-torque` with a limit active, on the plain balance rows: the
+    /// scaled optimum, or `None` (then the barrier method runs).
+    fn newton_min_torque(
+        &mut self,
+        p: &ContactProblem,
+        (g, t, w): (&Rows, &Vec6, Real),
+        prog: &Program,
+    ) -> Option<VecN> {
+        let s = setup_rows(p, Variant::default(), Factor::None);
+        let sc = (2.0 * w / MIN_TORQUE_DELTA).sqrt();
+        let warm = self.torque.start([s.p0.x, s.p0.y], s.fs, sc, feet_on(p));
+        let (l0, m0) = warm.unwrap_or((Vec6::zeros(), Vec6::zeros()));
+        let sets = foot_sets(p, &s, 1.0 / p.safety_factor);
+        let nt = fast_torque::newton(&s.ln.rows, &s.ln.rows_b, g, t, sc, &sets, l0, m0);
+        if !nt.converged
+            || nt.balance * s.fs > MIN_TORQUE_BALANCE
+            || !nt.x.iter().all(|v| v.is_finite())
+            || !meets(prog, &nt.x)
+        {
+            return None;
         }
-        let row = s.ln.rows.row(r).transpose();
-        let nn = row.norm_squared();
-        if nn > 0.0 {
-            proj -= row * row.transpose() / nn;
-        }
+        self.path = Some(Path::Newton {
+            steps: nt.steps,
+            warm: warm.is_some(),
+        });
+        self.torque.store(
+            [s.p0.x, s.p0.y],
+            s.fs,
+            sc,
+            &nt.lambda,
+            &nt.mu,
+            feet_on(p),
+            nt.clipped,
+        );
+        Some(nt.x)
     }
-    // x = x_p + P G' (G P G')^+ (t - G x_p): the torque least squares on the
-    // null space, its minimum-norm solution.
-    let gp = g * proj;
-    let m = gp * g.transpose();
-    let eig = nalgebra::SymmetricEigen::new(m);
-    let lmax = eig
-        .eigenvalues
-        .iter()
-        .fold(0.0 as Real, |a, &v| a.max(v.abs()));
-    let r = t - g * s.ln.x;
-    let ur = eig.eigenvectors.transpose() * r;
-    let mut c = Vec6::zeros();
-    for k in 0..6 {
-        let l = eig.eigenvalues[k];
-        if l > 1e-12 * lmax && l > 0.0 {
-            c[k] = ur[k] / l;
-        }
-    }
-    let x0: VecN = s.ln.x + gp.transpose() * (eig.eigenvectors * c);
-    let x0 = program(p, &s, Variant::default(), Kind::MinNorm { theta }).project(&x0);
-    let mut prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
-    let (x, iterative) = if meets(&prog, &x0) {
-        (x0, false)
-    } else {
-        for k in 0..NV {
-            if s.active[k] {
-                prog.quad[k] = MIN_TORQUE_DELTA;
+
+    /// `min-torque`; with `newton` false the barrier method solves every
+    /// limit-active problem (the tests' reference).
+    fn min_torque_inner(
+        &mut self,
+        p: &ContactProblem,
+        legs: &[LegTorque; MAX_FEET],
+        newton: bool,
+    ) -> Result<Solution, Error> {
+        check(p)?;
+        for (f, l) in p.feet.iter().zip(legs) {
+            if f.in_contact
+                && !(l.jacobian.iter().all(|v| v.is_finite())
+                    && l.torque.iter().all(|v| v.is_finite()))
+            {
+                return Err(Error::NonFinite {
+                    what: "leg Jacobian or torque",
+                });
             }
         }
-        prog.q = Some((
-            g.transpose() * g * (2.0 * w),
-            g.transpose() * t * (-2.0 * w),
-        ));
-        let Ok(mut x) = phase1(p, &s, Variant::default(), theta) else {
-            return Err(Error::Falls(classify(p, &s)));
+        if newton
+            && self.torque.active
+            && self.torque.feet == feet_on(p)
+            && let Some(sol) = self.warm_min_torque(p, legs)
+        {
+            return Ok(sol);
+        }
+        let s = setup(p, Variant::default());
+        if s.n == 0 {
+            let r = Solver::new().solve(p, Objective::MinNorm);
+            self.path = r.is_ok().then_some(Path::Trivial);
+            return r;
+        }
+        if let Some(fall) = unbalanced(p, &s) {
+            self.path = Some(Path::Trivial);
+            return Err(Error::Falls(fall));
+        }
+        let theta = 1.0 / p.safety_factor;
+        let (g, t, w) = torque_map(&s, legs);
+        // The balance's null space: P = I - sum_k r_k r_k' / |r_k|^2 over the
+        // kept (orthogonal) rows, on the active unknowns.
+        let mut proj = MatN::zeros();
+        for k in 0..NV {
+            if s.active[k] {
+                proj[(k, k)] = 1.0;
+            }
+        }
+        for r in 0..6 {
+            if s.ln.dropped[r] {
+                continue;
+            }
+            let row = s.ln.rows.row(r).transpose();
+            let nn = row.norm_squared();
+            if nn > 0.0 {
+                proj -= row * row.transpose() / nn;
+            }
+        }
+        // x = x_p + P G' (G P G')^+ (t - G x_p): the torque least squares on the
+        // null space, its minimum-norm solution.
+        let gp = g * proj;
+        let m = gp * g.transpose();
+        let eig = nalgebra::SymmetricEigen::new(m);
+        let lmax = eig
+            .eigenvalues
+            .iter()
+            .fold(0.0 as Real, |a, &v| a.max(v.abs()));
+        let r = t - g * s.ln.x;
+        let ur = eig.eigenvectors.transpose() * r;
+        let mut c = Vec6::zeros();
+        for k in 0..6 {
+            let l = eig.eigenvalues[k];
+            if l > 1e-12 * lmax && l > 0.0 {
+                c[k] = ur[k] / l;
+            }
+        }
+        let x0: VecN = s.ln.x + gp.transpose() * (eig.eigenvectors * c);
+        let x0 = program(p, &s, Variant::default(), Kind::MinNorm { theta }).project(&x0);
+        let mut prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
+        let (x, iterative) = if meets(&prog, &x0) {
+            self.path = Some(Path::ClosedForm);
+            self.torque.active = false;
+            (x0, false)
+        } else if let Some(x) = newton
+            .then(|| self.newton_min_torque(p, (&g, &t, w), &prog))
+            .flatten()
+        {
+            (x, true)
+        } else {
+            self.path = Some(Path::Barrier);
+            self.torque.nu = None;
+            self.torque.active = false;
+            for k in 0..NV {
+                if s.active[k] {
+                    prog.quad[k] = MIN_TORQUE_DELTA;
+                }
+            }
+            prog.q = Some((
+                g.transpose() * g * (2.0 * w),
+                g.transpose() * t * (-2.0 * w),
+            ));
+            let Ok(mut x) = phase1(p, &s, Variant::default(), theta) else {
+                return Err(Error::Falls(classify(p, &s)));
+            };
+            if !prog.barrier(&mut x, GAP, &|_| false) {
+                return Err(Error::Solver);
+            }
+            (x, true)
         };
-        if !prog.barrier(&mut x, GAP, &|_| false) {
+        if !x.iter().all(|v| v.is_finite()) {
             return Err(Error::Solver);
         }
-        (x, true)
-    };
-    if !x.iter().all(|v| v.is_finite()) {
-        return Err(Error::Solver);
+        let (feet, residual) = results(p, &s, &x);
+        Ok(Solution {
+            feet,
+            residual,
+            line_moment: line_moment(p, &s),
+            safety_factor: None,
+            iterative,
+        })
     }
-    let (feet, residual) = results(p, &s, &x);
-    Ok(Solution {
-        feet,
-        residual,
-        line_moment: line_moment(p, &s),
-        safety_factor: None,
-        iterative,
-    })
 }

@@ -660,3 +660,138 @@ proptest! {
         }
     }
 }
+
+/// `min-torque` with a limit active on the Newton path (balance and torque
+/// multipliers, `docs/stability.md`, section 4): over 2000 seeded random
+/// problems every feasible limit-active problem (but a few, counted) takes
+/// the Newton method; its answer meets the balance and the limits, the KKT
+/// conditions of the `delta`-program, and agrees with the barrier method's
+/// and clarabel's answers on the same program (its cost not above either,
+/// to round-off); a warm start gives the same optimum.
+#[test]
+fn min_torque_newton_agrees_with_the_barrier_and_clarabel() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    use tripod_contact::{Path, Solver, solve_min_torque_barrier};
+    let mut runner = TestRunner::new_with_rng(
+        Config::default(),
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]),
+    );
+    let (mut newton, mut barrier, mut closed, mut falls, mut steps_max) = (0, 0, 0, 0, 0);
+    let (mut d_barrier, mut d_clarabel, mut d_cost): (Real, Real, Real) = (0.0, 0.0, 0.0);
+    let (mut e_bal, mut d_warm): (Real, Real) = (0.0, 0.0);
+    let mut warm = 0;
+    for _ in 0..2000 {
+        let p = problem_strategy().new_tree(&mut runner).unwrap().current();
+        let legs = legs_strategy().new_tree(&mut runner).unwrap().current();
+        let mut solver = Solver::new();
+        let Ok(s) = solver.solve_min_torque(&p, &legs) else {
+            falls += 1;
+            continue;
+        };
+        let steps = match solver.last_path() {
+            Some(Path::Newton { steps, warm }) => {
+                assert!(!warm);
+                steps
+            }
+            Some(Path::ClosedForm) => {
+                closed += 1;
+                assert!(!s.iterative);
+                continue;
+            }
+            other => {
+                barrier += 1;
+                eprintln!("{other:?} for {p:?} {legs:?}");
+                continue;
+            }
+        };
+        newton += 1;
+        steps_max = steps_max.max(steps);
+        assert!(s.iterative);
+        let (ef, em) = balance_error(&p, &s);
+        assert!(ef < 1e-9 && em < 1e-9, "balance {ef} {em}");
+        assert!(
+            worst_violation(&p, &s) <= 1e-9,
+            "violation {}",
+            worst_violation(&p, &s)
+        );
+        if let Some((res, neg)) = kkt_residual_with(&p, &s, Some(&legs)) {
+            assert!(res < 1e-6, "stationarity {res}");
+            assert!(neg > -1e-6, "negative multiplier {neg}");
+        }
+        let b = solve_min_torque_barrier(&p, &legs).expect("the barrier method fails");
+        let (x, _) = clarabel_with(&p, Objective::MinTorque, Some(&legs)).expect("clarabel fails");
+        let (g, t0, w) = torque_parts(&p, &legs);
+        let l = Layout::new(&p);
+        let cost = |v: &[Real]| -> Real {
+            let tau = &t0 - &g * DVector::from_vec(v.to_vec());
+            w * tau.norm_squared()
+                + 0.5
+                    * MIN_TORQUE_DELTA
+                    * l.vars
+                        .iter()
+                        .zip(v)
+                        .map(|(&(i, k), x)| {
+                            let sz = p.feet[i].contact.size();
+                            if k < 3 { x * x } else { x * x / (sz * sz) }
+                        })
+                        .sum::<Real>()
+        };
+        let tau = |v: &[Real]| &t0 - &g * DVector::from_vec(v.to_vec());
+        let (wn, wb) = (unknowns(&p, &s), unknowns(&p, &b));
+        let (cn, cb, cc) = (cost(&wn), cost(&wb), cost(&x));
+        assert!(cn <= cb + 1e-9 * (1.0 + cb), "cost ours {cn} barrier {cb}");
+        assert!(cn <= cc + 1e-9 * (1.0 + cc), "cost ours {cn} clarabel {cc}");
+        d_cost = d_cost.max((cn - cb.min(cc)) / (1.0 + cn));
+        e_bal = e_bal.max(ef).max(em);
+        let scale = 1.0 + t0.norm() + g.norm() * x.iter().fold(0.0, |m: Real, v| m.max(v.abs()));
+        let db = (tau(&wn) - tau(&wb)).norm() / scale;
+        let dc = (tau(&wn) - tau(&x)).norm() / scale;
+        assert!(
+            db < 1e-4 && dc < 1e-4,
+            "torques differ: barrier {db}, clarabel {dc}"
+        );
+        d_barrier = d_barrier.max(db);
+        d_clarabel = d_clarabel.max(dc);
+        // Warm: the same problem again, then a nearby one (warm against cold).
+        let again = solver.solve_min_torque(&p, &legs).unwrap();
+        warm += usize::from(matches!(
+            solver.last_path(),
+            Some(Path::Newton { warm: true, .. })
+        ));
+        let d = (0..3).fold(0.0, |m: Real, i| {
+            m.max((again.feet[i].force - s.feet[i].force).norm())
+                .max((again.feet[i].moment - s.feet[i].moment).norm())
+        });
+        // The answers carry the round-off of `y = A' lambda + G' mu`, whose
+        // terms (of the order of the torque multipliers) cancel: 1e-8 of the
+        // largest force (measured: printed below).
+        let fmax = (0..3).fold(1.0, |m: Real, i| m.max(s.feet[i].force.norm()));
+        d_warm = d_warm.max(d / fmax);
+        assert!(d < 1e-8 * fmax, "warm again differs by {d}");
+        let mut q = p;
+        q.required.force *= 1.001;
+        q.required.moment *= 1.001;
+        if let Ok(wq) = solver.solve_min_torque(&q, &legs) {
+            let c = solve_min_torque(&q, &legs).unwrap();
+            let d = (0..3).fold(0.0, |m: Real, i| {
+                m.max((wq.feet[i].force - c.feet[i].force).norm())
+                    .max((wq.feet[i].moment - c.feet[i].moment).norm())
+            });
+            d_warm = d_warm.max(d / fmax);
+            assert!(d < 1e-8 * fmax, "warm and cold differ by {d}");
+        }
+    }
+    eprintln!(
+        "min-torque: warm Newton on the same problem again {warm}; warm and cold within {d_warm:.1e} of the largest force; closed form {closed}, newton {newton} (at most {steps_max} steps), \
+         barrier {barrier}, falls {falls}; torques from the barrier's within {d_barrier:.1e}, \
+         from clarabel's within {d_clarabel:.1e} of the scale; balance residual at most {e_bal:.1e}; cost above the better \
+         reference by at most {d_cost:.1e}"
+    );
+    assert!(newton > 200, "too few limit-active problems: {newton}");
+    assert!(
+        barrier * 4 <= newton,
+        "the barrier path took {barrier} of {}",
+        newton + barrier
+    );
+}
