@@ -9,8 +9,9 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tripod_contact::{
-    Body, Contact, ContactProblem, Foot, Holding, Objective, Path, Solver, SuctionCup, Vec2, Vec3,
-    Wrench3, required_wrench, solve,
+    Body, Contact, ContactProblem, Foot, Holding, LegTorque, Matrix2, Objective, Path, Solver,
+    SuctionCup, Vec2, Vec3, Wrench3, required_wrench, solve, solve_min_torque,
+    solve_min_torque_barrier,
 };
 use tripod_sim::{Controller, Tick, TickData, tick};
 
@@ -206,5 +207,100 @@ fn cycle(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, fixed, cycle);
+// --- min-torque (issue 11, the Newton path with a limit active) ---------
+
+/// Fixed support legs for `min-torque` (a Jacobian of a 0.1 m leg and small
+/// torques without the foot's part, the same for the three legs).
+fn torque_legs() -> [LegTorque; 3] {
+    [LegTorque {
+        jacobian: Matrix2::new(0.0, -0.1, 0.12, 0.05),
+        torque: [0.01, -0.02],
+    }; 3]
+}
+
+fn torque_tag(p: &ContactProblem, legs: &[LegTorque; 3]) -> String {
+    let mut s = Solver::new();
+    match (s.solve_min_torque(p, legs), s.last_path()) {
+        (Err(_), _) => "falls".into(),
+        (Ok(_), Some(Path::Newton { steps, .. })) => format!("newton {steps} steps"),
+        (Ok(_), Some(Path::ClosedForm)) => "closed form".into(),
+        (Ok(_), Some(Path::Barrier)) => "barrier".into(),
+        (Ok(_), _) => "trivial".into(),
+    }
+}
+
+/// `min-torque` cold (`solve_min_torque`), warm (a copy of a `Solver` that
+/// has just solved the same problem) and on the barrier path alone
+/// (`solve_min_torque_barrier`, the path before the Newton method), on the
+/// fixed cases; and 20 ticks of a drifting centre of mass (1 mm a tick),
+/// a limit active throughout, cold and with one warm `Solver`.
+fn min_torque(c: &mut Criterion) {
+    let mut g = c.benchmark_group("min-torque");
+    let legs = torque_legs();
+    for (name, three, holding) in [
+        ("3 feet, no limit active", true, 40.0),
+        ("3 feet, limit active", true, 3.5),
+        ("2 feet, limit active", false, 12.0),
+    ] {
+        let p = problem(three, holding);
+        eprintln!("min-torque {name}: {}", torque_tag(&p, &legs));
+        g.bench_function(format!("{name} / min-torque"), |b| {
+            b.iter(|| solve_min_torque(black_box(&p), &legs))
+        });
+        let mut warm = Solver::new();
+        let _ = warm.solve_min_torque(&p, &legs);
+        g.bench_function(format!("{name} / min-torque warm"), |b| {
+            b.iter(|| {
+                let mut s = warm;
+                s.solve_min_torque(black_box(&p), &legs)
+            })
+        });
+        g.bench_function(format!("{name} / min-torque barrier"), |b| {
+            b.iter(|| solve_min_torque_barrier(black_box(&p), &legs))
+        });
+    }
+    let ticks: Vec<ContactProblem> = (0..20)
+        .map(|k| {
+            let mut p = problem(true, 3.5);
+            let body = Body {
+                mass: 0.3,
+                com: Vec3::new(0.01 + 0.001 * k as f64, 0.04, 0.05),
+                ..Body::default()
+            };
+            p.required = required_wrench(&[body], Vec3::new(0.0, -9.81, 0.0)).unwrap();
+            p
+        })
+        .collect();
+    let mut s = Solver::new();
+    let mut steps = Vec::new();
+    for p in &ticks {
+        let _ = s.solve_min_torque(p, &legs);
+        steps.push(match s.last_path() {
+            Some(Path::Newton { steps, warm }) => format!("{steps}{}", if warm { "w" } else { "" }),
+            other => format!("{other:?}"),
+        });
+    }
+    eprintln!(
+        "min-torque drift, warm Newton steps per tick: {}",
+        steps.join(" ")
+    );
+    g.bench_function("drift 20 ticks / min-torque cold", |b| {
+        b.iter(|| {
+            for p in &ticks {
+                let _ = black_box(solve_min_torque(black_box(p), &legs));
+            }
+        })
+    });
+    g.bench_function("drift 20 ticks / min-torque warm", |b| {
+        b.iter(|| {
+            let mut s = Solver::new();
+            for p in &ticks {
+                let _ = black_box(s.solve_min_torque(black_box(p), &legs));
+            }
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, fixed, cycle, min_torque);
 criterion_main!(benches);

@@ -160,7 +160,9 @@ pub(crate) fn newton(
         clipped: (y - z).norm() > 1e-12 * (1.0 + z.norm()),
         balance: (a * z - b).norm(),
     };
+    let mut taken = 0;
     for step in 0..MAX_NEWTON {
+        taken = step;
         let gn = grad.norm();
         if !gn.is_finite() {
             break;
@@ -177,7 +179,10 @@ pub(crate) fn newton(
             let mi = m.fixed_view::<12, 6>(0, 6 * i);
             v += mi * jac[i] * mi.transpose();
         }
-        let reg = 1e-14 * (1.0 + v.trace()) + 1e-11 * gn.min(1.0);
+        // The regularisation: round-off, and a Levenberg-Marquardt term of
+        // the order of the flattest curvature (`1 / sc^2`, the torque rows'
+        // own) far from the root, vanishing at it.
+        let reg = 1e-14 * (1.0 + v.trace()) + isc2 * gn.min(1.0);
         for k in 0..12 {
             v[(k, k)] += if k < 6 { reg } else { isc2 + reg };
         }
@@ -217,7 +222,7 @@ pub(crate) fn newton(
         }
     }
     if small(&y, &grad, bn, tn, gnorm, true) {
-        return done(&nu, &y, &z, MAX_NEWTON, true);
+        return done(&nu, &y, &z, taken + 1, true);
     }
     done(&nu, &y, &z, MAX_NEWTON, false)
 }

@@ -1298,8 +1298,8 @@ impl Solver {
         let s = setup_rows(p, Variant::default(), Factor::None);
         let sc = (2.0 * w / MIN_TORQUE_DELTA).sqrt();
         let warm = self.torque.start([s.p0.x, s.p0.y], s.fs, sc, feet_on(p));
-        let (l0, m0) = warm.unwrap_or((Vec6::zeros(), Vec6::zeros()));
         let sets = foot_sets(p, &s, 1.0 / p.safety_factor);
+        let (l0, m0) = warm.unwrap_or((Vec6::zeros(), Vec6::zeros()));
         let nt = fast_torque::newton(&s.ln.rows, &s.ln.rows_b, g, t, sc, &sets, l0, m0);
         if !nt.converged
             || nt.balance * s.fs > MIN_TORQUE_BALANCE

@@ -59,8 +59,10 @@ fn warm_solver_and_min_torque_allocate_nothing() {
         torque: [0.01, -0.02],
     }; 3];
     let mut solver = Solver::new();
+    let mut torque_solver = Solver::new();
     let mut warm = 0;
     let mut torque_iterative = 0;
+    let (mut torque_newton, mut torque_warm) = (0, 0);
     let allocations = allocation_counter::measure(|| {
         for p in &ticks {
             let _ = std::hint::black_box(solver.solve(p, Objective::MinNorm));
@@ -71,6 +73,14 @@ fn warm_solver_and_min_torque_allocate_nothing() {
             if let Ok(s) = solve_min_torque(p, &legs) {
                 torque_iterative += usize::from(s.iterative);
             }
+            let _ = std::hint::black_box(torque_solver.solve_min_torque(p, &legs));
+            match torque_solver.last_path() {
+                Some(Path::Newton { warm, .. }) => {
+                    torque_newton += 1;
+                    torque_warm += usize::from(warm);
+                }
+                other => eprintln!("min-torque path {other:?}"),
+            }
         }
     })
     .count_total;
@@ -79,5 +89,10 @@ fn warm_solver_and_min_torque_allocate_nothing() {
         "allocations in the warm solver or min-torque"
     );
     assert!(warm > 10, "warm Newton calls: {warm}");
-    assert!(torque_iterative > 0, "min-torque's barrier path ran");
+    assert!(torque_iterative > 0, "min-torque's limit-active path ran");
+    assert_eq!(torque_newton, ticks.len(), "min-torque's Newton path");
+    assert!(
+        torque_warm >= ticks.len() - 1,
+        "warm min-torque calls: {torque_warm}"
+    );
 }
