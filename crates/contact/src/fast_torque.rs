@@ -41,10 +41,6 @@ type Rows12 = SMatrix<Real, 12, NV>;
 pub(crate) const MAX_NEWTON: usize = 60;
 /// `|A x - b|` (scaled) at which it stops, relative to `1 + |b|`.
 const TOL: Real = 1e-13;
-/// The round-off floor of the stopping test, in multiples of the machine
-/// epsilon times `|y|`.
-const ROUND: Real = 1.0;
-
 /// How the method ended.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Newton {
@@ -100,21 +96,17 @@ fn gradient(m: &Rows12, c: &Vec12, isc2: Real, nu: &Vec12, z: &VecN) -> Vec12 {
 }
 
 /// Whether `grad` is small enough: each part to [`TOL`] of its right-hand
-/// side's size, or, once the steps stall (`stalled`), to the round-off of
-/// the projection of `y` (`|y - z|`, the cones' multipliers, is of the
-/// order of the torque multipliers `mu = sc^2 (t - G x)`, up to `1e5`, where
-/// a limit is active: the effective normal load `N` is the difference of
-/// terms that large).
-fn small(y: &VecN, grad: &Vec12, bn: Real, tn: Real, gn: Real, stalled: bool) -> bool {
+/// side's size, or to the round-off of the projection of `y`, `eps |y|`
+/// (the torque rows times `|G|`): where a limit is active `y - z`, the
+/// cones' multipliers, is of the order of the torque multipliers `mu = sc^2
+/// (t - G x)`, up to `1e5`, and the clip's effective normal load `N` is a
+/// difference of terms that large.
+fn small(y: &VecN, grad: &Vec12, bn: Real, tn: Real, gn: Real) -> bool {
     let (gb, gt) = (
         grad.fixed_rows::<6>(0).norm(),
         grad.fixed_rows::<6>(6).norm(),
     );
-    let floor = if stalled {
-        ROUND * Real::EPSILON * y.norm()
-    } else {
-        0.0
-    };
+    let floor = Real::EPSILON * y.norm();
     gb <= floor.max(TOL * (1.0 + bn)) && gt <= (floor * gn).max(TOL * (1.0 + tn))
 }
 
@@ -167,7 +159,7 @@ pub(crate) fn newton(
         if !gn.is_finite() {
             break;
         }
-        if small(&y, &grad, bn, tn, gnorm, false) {
+        if small(&y, &grad, bn, tn, gnorm) {
             return done(&nu, &y, &z, step, true);
         }
         // V = sum_i M_i J_i M_i' + diag(0, I) (M_i the foot's six columns).
@@ -215,13 +207,11 @@ pub(crate) fn newton(
             }
             s *= 0.5;
         }
-        // Stalled: no step, or, within the round-off floor, one that does not
-        // shrink the gradient.
-        if !accepted || (grad.norm() >= 0.9 * gn && small(&y, &grad, bn, tn, gnorm, true)) {
+        if !accepted {
             break;
         }
     }
-    if small(&y, &grad, bn, tn, gnorm, true) {
+    if small(&y, &grad, bn, tn, gnorm) {
         return done(&nu, &y, &z, taken + 1, true);
     }
     done(&nu, &y, &z, MAX_NEWTON, false)

@@ -27,11 +27,13 @@
 //! the closed-form minimum-norm balance when it meets every limit (most
 //! instants); with a limit active a semismooth Newton method on the six
 //! balance multipliers, each step an exact projection onto the feet's cones
-//! and a 6 x 6 Cholesky (at most 30 steps); a primal log-barrier
+//! and a 6 x 6 Cholesky (at most 30 steps); for `min-torque` with a limit
+//! active the same method on the balance and torque multipliers (12, the
+//! torque residuals as free unknowns, at most 60 steps); a primal log-barrier
 //! interior-point method with a phase I for `max-margin`, to classify a
-//! fall, and as the Newton method's fallback. [`Solver`] keeps the last
+//! fall, and as the Newton methods' fallback. [`Solver`] keeps the last
 //! multipliers and starts the next call from them (the control tick's
-//! warm start). The general conic solver `clarabel` solves the same
+//! warm start; [`Solver::solve_min_torque`] for `min-torque`). The general conic solver `clarabel` solves the same
 //! programs in the tests as the reference.
 //!
 //! # Dependencies

@@ -1181,9 +1181,12 @@ fn torque_map(s: &Setup, legs: &[LegTorque; MAX_FEET]) -> (Rows, Vec6, Real) {
 ///
 /// With no limit active this is exact and closed-form (the torque least
 /// squares on the balance's null space, its minimum-norm solution); with a
-/// limit active the barrier method minimises `w sum |tau_i|^2 +
-/// (MIN_TORQUE_DELTA / 2) min-norm` ([`MIN_TORQUE_DELTA`]). `legs[i]` is
-/// read for the feet on the surface only. Allocates nothing.
+/// limit active it minimises `w sum |tau_i|^2 + (MIN_TORQUE_DELTA / 2)
+/// min-norm` ([`MIN_TORQUE_DELTA`]) by a semismooth Newton method on the
+/// balance and torque multipliers, the barrier method when that does not
+/// converge. A cold call: [`Solver::solve_min_torque`] starts from the
+/// previous solution. `legs[i]` is read for the feet on the surface only.
+/// Allocates nothing.
 ///
 /// # Errors
 /// Those of [`solve`], and [`Error::NonFinite`] for a support leg's

@@ -681,6 +681,7 @@ fn min_torque_newton_agrees_with_the_barrier_and_clarabel() {
     let (mut d_barrier, mut d_clarabel, mut d_cost): (Real, Real, Real) = (0.0, 0.0, 0.0);
     let (mut e_bal, mut d_warm): (Real, Real) = (0.0, 0.0);
     let mut warm = 0;
+    let mut steps_all = Vec::new();
     for _ in 0..2000 {
         let p = problem_strategy().new_tree(&mut runner).unwrap().current();
         let legs = legs_strategy().new_tree(&mut runner).unwrap().current();
@@ -707,6 +708,7 @@ fn min_torque_newton_agrees_with_the_barrier_and_clarabel() {
         };
         newton += 1;
         steps_max = steps_max.max(steps);
+        steps_all.push(steps);
         assert!(s.iterative);
         let (ef, em) = balance_error(&p, &s);
         assert!(ef < 1e-9 && em < 1e-9, "balance {ef} {em}");
@@ -782,6 +784,13 @@ fn min_torque_newton_agrees_with_the_barrier_and_clarabel() {
             assert!(d < 1e-8 * fmax, "warm and cold differ by {d}");
         }
     }
+    steps_all.sort_unstable();
+    eprintln!(
+        "min-torque cold Newton steps: median {}, 90 % {}, mean {:.1}",
+        steps_all[steps_all.len() / 2],
+        steps_all[steps_all.len() * 9 / 10],
+        steps_all.iter().sum::<usize>() as Real / steps_all.len() as Real
+    );
     eprintln!(
         "min-torque: warm Newton on the same problem again {warm}; warm and cold within {d_warm:.1e} of the largest force; closed form {closed}, newton {newton} (at most {steps_max} steps), \
          barrier {barrier}, falls {falls}; torques from the barrier's within {d_barrier:.1e}, \
