@@ -233,14 +233,11 @@ pub(crate) struct Warm {
 
 impl Warm {
     /// Keeps `(lambda, mu)` of a solution on plain balance rows about `p0`
-    /// (m), with force scale `fs` and weight `sc`.
+    /// (m), with force scale `fs` and weight `sc` (`frame = (p0, fs, sc)`).
     pub(crate) fn store(
         &mut self,
-        p0: [Real; 2],
-        fs: Real,
-        sc: Real,
-        lambda: &Vec6,
-        mu: &Vec6,
+        (p0, fs, sc): ([Real; 2], Real, Real),
+        (lambda, mu): (&Vec6, &Vec6),
         feet: [bool; 3],
         active: bool,
     ) {

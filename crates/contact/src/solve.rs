@@ -1271,11 +1271,8 @@ impl Solver {
             warm: true,
         });
         self.torque.store(
-            [s.p0.x, s.p0.y],
-            s.fs,
-            sc,
-            &nt.lambda,
-            &nt.mu,
+            ([s.p0.x, s.p0.y], s.fs, sc),
+            (&nt.lambda, &nt.mu),
             feet_on(p),
             true,
         );
@@ -1316,11 +1313,8 @@ impl Solver {
             warm: warm.is_some(),
         });
         self.torque.store(
-            [s.p0.x, s.p0.y],
-            s.fs,
-            sc,
-            &nt.lambda,
-            &nt.mu,
+            ([s.p0.x, s.p0.y], s.fs, sc),
+            (&nt.lambda, &nt.mu),
             feet_on(p),
             nt.clipped,
         );
