@@ -820,8 +820,8 @@ pub enum Path {
 
 /// A contact solver that keeps the last solution's balance multipliers to
 /// start the next call from (a controller calls it once per tick with a
-/// problem close to the last one). Allocation-free, `Copy`, about 90
-/// bytes of state: one per robot, kept across ticks. After a tick with a
+/// problem close to the last one). Allocation-free, `Copy`, about 200
+/// bytes of state (`min-norm`'s and `min-torque`'s multipliers): one per robot, kept across ticks. After a tick with a
 /// limit active the next call starts with the Newton method from those
 /// multipliers (no factorisation); after one without, with the closed form
 /// (one 6 x 6 Cholesky), then the Newton method from the multipliers. A
@@ -879,6 +879,8 @@ impl Solver {
     /// Forgets the previous solution: the next call is a cold one.
     pub fn reset(&mut self) {
         self.warm = None;
+        self.torque.nu = None;
+        self.torque.active = false;
     }
 
     /// The path the last call took (`None` before the first call, or after

@@ -91,6 +91,16 @@ fn warm_solver_and_min_torque_allocate_nothing() {
     assert!(warm > 10, "warm Newton calls: {warm}");
     assert!(torque_iterative > 0, "min-torque's limit-active path ran");
     assert_eq!(torque_newton, ticks.len(), "min-torque's Newton path");
+    let size = std::mem::size_of::<Solver>();
+    eprintln!("Solver: {size} bytes");
+    assert!(size <= 256, "Solver is {size} bytes");
+    // reset forgets min-torque's multipliers too: the next call is cold.
+    torque_solver.reset();
+    let _ = torque_solver.solve_min_torque(&ticks[0], &legs);
+    assert!(matches!(
+        torque_solver.last_path(),
+        Some(Path::Newton { warm: false, .. })
+    ));
     assert!(
         torque_warm >= ticks.len() - 1,
         "warm min-torque calls: {torque_warm}"
