@@ -27,15 +27,18 @@
 //! the closed-form minimum-norm balance when it meets every limit (most
 //! instants); with a limit active a semismooth Newton method on the six
 //! balance multipliers, each step an exact projection onto the feet's cones
-//! and a 6 x 6 Cholesky (at most 30 steps); for `max-margin` a proximal
-//! point iteration whose every step is a Euclidean projection onto the
-//! balance and the feet's cones lifted by `t` (the same dual Newton method,
-//! the feet coupled through the scalar `t` only); a primal log-barrier
-//! interior-point method with a phase I to classify a fall, and as the
-//! fallback of both. [`Solver`] keeps the last multipliers (and the last
-//! `max-margin` optimum) and starts the next call from them (the control
-//! tick's warm start; [`Solver::safety_factor`] for a caller that wants
-//! `s*` beside a `min-norm` solve). The general conic solver `clarabel` solves the same
+//! and a 6 x 6 Cholesky (at most 30 steps); for `min-torque` with a limit
+//! active the same method on the balance and torque multipliers (12, the
+//! torque residuals as free unknowns, at most 60 steps); for `max-margin` a
+//! proximal point iteration whose every step is a Euclidean projection onto
+//! the balance and the feet's cones lifted by `t` (the same dual Newton
+//! method, the feet coupled through the scalar `t` only); a primal
+//! log-barrier interior-point method with a phase I to classify a fall, and
+//! as the fallback of all three. [`Solver`] keeps the last multipliers (and
+//! the last `max-margin` optimum) and starts the next call from them (the
+//! control tick's warm start; [`Solver::solve_min_torque`] for `min-torque`,
+//! [`Solver::safety_factor`] for a caller that wants `s*` beside a
+//! `min-norm` solve). The general conic solver `clarabel` solves the same
 //! programs in the tests as the reference.
 //!
 //! # Dependencies
@@ -69,6 +72,7 @@
 
 mod balance;
 mod fast;
+mod fast_torque;
 mod model;
 mod program;
 mod solve;
@@ -78,7 +82,7 @@ pub use model::{Contact, Holding, Pad, SuctionCup, safety};
 pub use solve::{
     ContactProblem, Fall, FallMode, Foot, FootResult, LegTorque, MAX_FEET, MIN_TORQUE_DELTA,
     Objective, Path, Quantity, SafetyFactor, Solution, Solver, safety_factor,
-    safety_factor_by_barrier, solve, solve_min_torque,
+    safety_factor_by_barrier, solve, solve_min_torque, solve_min_torque_barrier,
 };
 pub use tripod_geometry::{Matrix2, Real, Vec2, Vec3};
 
