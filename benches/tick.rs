@@ -14,8 +14,11 @@
 //! - `tick + contact`: the tick of the cups config
 //!   (`configs/hazra-hui-cups.toml`) followed by its contact problem
 //!   (`tripod_config::Stability::problem`) and the contact solve under
-//!   `min-norm` (what `tripod simulate` does at every sample), and the same
-//!   with the safety factor (`max-margin`) as well.
+//!   `min-norm`, cold and warm (one `tripod_contact::Solver` across
+//!   consecutive 1 kHz ticks, as a controller keeps it), the same with the
+//!   safety factor (`max-margin`) as well, cold and warm (what `tripod
+//!   simulate` does at every sample), and the warm `min-torque` solve with
+//!   the legs' data from the tick (`tripod::contact_solve`).
 //!
 //! Inputs are seeded: a fixed list of times spread over the cycle, visited in
 //! turn, so that every branch of the gait is exercised.
@@ -301,6 +304,57 @@ fn bench_contact(c: &mut Criterion) {
             let p = problem(&out);
             black_box(tripod_contact::solve(&p, tripod_contact::Objective::MinNorm).unwrap());
             black_box(tripod_contact::safety_factor(&p).unwrap())
+        })
+    });
+    // What `tripod simulate` does at every sample of a run with contacts:
+    // consecutive 1 kHz ticks, one warm solver for the distribution and
+    // the safety factor (docs/stability.md section 11).
+    let mut solver = tripod_contact::Solver::new();
+    grp.bench_function(
+        "cups: 1 kHz tick + warm contact solve + warm safety factor",
+        |b| {
+            b.iter(|| {
+                j = (j + 1) % n;
+                tick(
+                    &ctrl,
+                    &mut data,
+                    black_box(ctrl.tick_time(j, 1000.0)),
+                    &mut out,
+                )
+                .unwrap();
+                let p = problem(&out);
+                black_box(
+                    solver
+                        .solve(&p, tripod_contact::Objective::MinNorm)
+                        .unwrap(),
+                );
+                black_box(solver.safety_factor(&p).unwrap())
+            })
+        },
+    );
+    // `surface.objective = "min-torque"`: the legs' data from the tick
+    // (`tripod::contact_solve`), consecutive 1 kHz ticks, one warm solver.
+    let mut solver = tripod_contact::Solver::new();
+    grp.bench_function("cups: 1 kHz tick + warm contact solve (min-torque)", |b| {
+        b.iter(|| {
+            j = (j + 1) % n;
+            tick(
+                &ctrl,
+                &mut data,
+                black_box(ctrl.tick_time(j, 1000.0)),
+                &mut out,
+            )
+            .unwrap();
+            black_box(
+                tripod::contact_solve(
+                    &mut solver,
+                    tripod_contact::Objective::MinTorque,
+                    &problem(&out),
+                    &out,
+                    ctrl.dynamics(),
+                )
+                .unwrap(),
+            )
         })
     });
     grp.finish();

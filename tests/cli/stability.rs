@@ -556,3 +556,146 @@ fn the_stability_picture_only_with_contacts() {
     let html = std::fs::read_to_string(dir.join("cups/report.html")).unwrap();
     assert!(!html.contains("Does it stay on the wall?"));
 }
+
+/// `surface.objective = "min-torque"` (the contact solver's lexicographic
+/// rule, docs/stability.md section 4) with feet that carry no twist
+/// (bonded pads, no limit active) and the joint torques' own
+/// `foot_reactions = "min-torque"`: the in-plane foot forces of the two are
+/// the same problem (the out-of-plane block is separate), so every support
+/// foot's tangential force in the stability columns is the length of the
+/// dynamics' foot force, to 1e-9 N. Under `min-norm` they differ (the test
+/// can fail), and the torque cost of the contact `min-torque` is below
+/// `min-norm`'s.
+#[test]
+fn min_torque_objective_shares_the_in_plane_forces_like_the_torques_do() {
+    let dir = tempdir("stab-min-torque");
+    let pad = "model = \"pad\"\nholding_force = 1000.0\nmu = 5.0\nmoment_capacity = 100.0\ntwist_capacity = 0.0";
+    let base = variant(&dir, "pads.toml", pad, "gravity = [0.0, -9.81, 0.0]");
+    let text = std::fs::read_to_string(&base).unwrap();
+    assert_eq!(text.matches("foot_reactions = \"min-norm\"").count(), 1);
+    assert_eq!(text.matches("objective = \"min-norm\"").count(), 1);
+    let text = text.replace(
+        "foot_reactions = \"min-norm\"",
+        "foot_reactions = \"min-torque\"",
+    );
+    let mut gap = [0.0f64; 2];
+    for (k, objective) in ["min-torque", "min-norm"].into_iter().enumerate() {
+        let cfg = dir.join(format!("{objective}.toml"));
+        std::fs::write(
+            &cfg,
+            text.replace(
+                "objective = \"min-norm\"",
+                &format!("objective = \"{objective}\""),
+            ),
+        )
+        .unwrap();
+        let o = tripod(
+            &dir,
+            &[
+                "simulate",
+                cfg.to_str().unwrap(),
+                "--no-plots",
+                "--rate",
+                "100",
+                "-o",
+                objective,
+            ],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let (h, rows) = super::read_csv(&dir.join(objective).join("simulation.csv"));
+        let mut support = 0;
+        for r in &rows {
+            for leg in 1..=3 {
+                let v = |name: &str| -> f64 {
+                    r[super::col(&h, &format!("leg{leg}_{name}"))]
+                        .parse()
+                        .unwrap()
+                };
+                if &r[super::col(&h, &format!("leg{leg}_phase"))] != "support" {
+                    continue;
+                }
+                support += 1;
+                let planar = v("force_x_N").hypot(v("force_y_N"));
+                gap[k] = gap[k].max((v("tangential_N") - planar).abs());
+            }
+        }
+        assert!(support > 1000, "{support} support samples");
+    }
+    assert!(
+        gap[0] < 1e-9,
+        "min-torque: |tangential - planar| up to {} N",
+        gap[0]
+    );
+    assert!(gap[1] > 1e-3, "min-norm shares differently: {} N", gap[1]);
+}
+
+/// The same agreement on a trunk that turns (the 90-degree arc with
+/// bonded, twist-free pads on every foot): `min-torque`'s leg Jacobians
+/// are turned into the wall's axes by the trunk's heading, so a wrong turn
+/// shows as a different sharing of the in-plane forces.
+#[test]
+fn min_torque_objective_on_a_turning_trunk() {
+    let dir = tempdir("stab-min-torque-arc");
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-arc90.toml"),
+    )
+    .unwrap();
+    let pad = "[legs.contact]\nmodel = \"pad\"\nholding_force = 1000.0\nmu = 5.0\nmoment_capacity = 100.0\ntwist_capacity = 0.0\n\n";
+    let mut parts: Vec<&str> = text.split("[[legs]]\n").collect();
+    assert_eq!(parts.len(), 4);
+    let last = parts
+        .pop()
+        .unwrap()
+        .replacen("[start]", &format!("{pad}[start]"), 1);
+    let mut out = parts[0].to_string();
+    for p in &parts[1..] {
+        out += "[[legs]]\n";
+        out += p;
+        out += pad;
+    }
+    out += "[[legs]]\n";
+    out += &last;
+    assert_eq!(out.matches("foot_reactions = \"min-norm\"").count(), 1);
+    let out = out.replace(
+        "foot_reactions = \"min-norm\"",
+        "foot_reactions = \"min-torque\"",
+    ) + "\n[surface]\nobjective = \"min-torque\"\n";
+    let cfg = dir.join("arc-pads.toml");
+    std::fs::write(&cfg, out).unwrap();
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            cfg.to_str().unwrap(),
+            "--no-plots",
+            "--rate",
+            "100",
+            "--cycles",
+            "3",
+            "-o",
+            "run",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (h, rows) = super::read_csv(&dir.join("run/simulation.csv"));
+    let heading = super::col(&h, "heading_rad");
+    let (mut gap, mut turned, mut support) = (0.0f64, 0.0f64, 0);
+    for r in &rows {
+        turned = turned.max(r[heading].parse::<f64>().unwrap().abs());
+        for leg in 1..=3 {
+            let v = |name: &str| -> f64 {
+                r[super::col(&h, &format!("leg{leg}_{name}"))]
+                    .parse()
+                    .unwrap()
+            };
+            if &r[super::col(&h, &format!("leg{leg}_phase"))] != "support" {
+                continue;
+            }
+            support += 1;
+            gap = gap.max((v("tangential_N") - v("force_x_N").hypot(v("force_y_N"))).abs());
+        }
+    }
+    assert!(turned > 0.4, "the trunk turned {turned} rad");
+    assert!(support > 1000, "{support} support samples");
+    assert!(gap < 1e-9, "|tangential - planar| up to {gap} N");
+}

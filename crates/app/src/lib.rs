@@ -67,6 +67,7 @@ pub use cmd::plot::PlotArgs;
 pub use cmd::report::ReportArgs;
 pub use cmd::simulate::{SimulateArgs, run_files};
 pub use cmd::stability::problem as contact_problem;
+pub use cmd::stability::solve_tick as contact_solve;
 pub use cmd::sweep::SweepArgs;
 pub use error::{AppError, exit};
 pub use simulate::{MAX_SAMPLES, SimOptions, Summary, columns, simulate};

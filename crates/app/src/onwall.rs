@@ -6,15 +6,15 @@
 //! ([`tripod_dynamics::LegDynamics::joint_wrenches`]), and their worst
 //! instants over the run.
 //!
-//! Off the control tick: the solve's barrier path (an active limit, and
-//! the safety factor's `max-margin` at every sample) costs about 1 ms a
-//! sample today (docs/performance.md).
+//! One [`Solver`] is kept across the run's samples, so each solve and each
+//! safety factor (`max-margin` at every sample) starts from the previous
+//! sample's: a few microseconds a sample, the safety factor's proximal
+//! path the largest part (docs/stability.md section 9, docs/performance.md).
 
 use serde::Serialize;
+use std::cell::Cell;
 use tripod_config::Stability;
-use tripod_contact::{
-    ContactProblem, Error as CErr, Fall, Objective, SafetyFactor, Vec3, safety_factor, solve,
-};
+use tripod_contact::{ContactProblem, Error as CErr, Fall, Objective, SafetyFactor, Solver, Vec3};
 use tripod_dynamics::{DynamicsModel, JointState};
 use tripod_record::{BearingLoad, FootStability, LegStability, StabilitySample};
 use tripod_sim::Tick;
@@ -24,6 +24,9 @@ pub(crate) struct OnWall<'a> {
     st: Stability,
     mass: f64,
     dynamics: &'a DynamicsModel,
+    /// Kept across the run's samples (in time order): each solve and
+    /// safety factor starts from the previous sample's.
+    solver: Cell<Solver>,
 }
 
 /// What can go wrong beyond a fall: the solver broke down (one line).
@@ -55,6 +58,7 @@ impl<'a> OnWall<'a> {
             st: st?,
             mass: dynamics.total_mass(),
             dynamics,
+            solver: Cell::new(Solver::new()),
         })
     }
 
@@ -72,7 +76,15 @@ impl<'a> OnWall<'a> {
         };
         let mut fall = None;
         let mut from_solution = None;
-        match solve(&p, self.st.objective) {
+        let mut solver = self.solver.get();
+        let solved = crate::cmd::stability::solve_tick(
+            &mut solver,
+            self.st.objective,
+            &p,
+            tick,
+            self.dynamics,
+        );
+        match solved {
             Ok(sol) => {
                 let g = &tick.gait;
                 out.legs = Some(std::array::from_fn(|i| {
@@ -127,8 +139,9 @@ impl<'a> OnWall<'a> {
         }
         let s = match from_solution {
             Some(s) => Ok(Some(s)),
-            None => safety_factor(&p),
+            None => solver.safety_factor(&p),
         };
+        self.solver.set(solver);
         out.safety_factor = match s {
             Ok(Some(SafetyFactor::Finite(s))) => Some(s),
             Ok(Some(SafetyFactor::Unlimited)) => None,
@@ -233,10 +246,7 @@ impl RunStability {
         Self {
             gravity_m_s2: [st.gravity.x, st.gravity.y, st.gravity.z],
             safety_factor: st.safety_factor,
-            objective: match st.objective {
-                Objective::MaxMargin => "max-margin",
-                _ => "min-norm",
-            },
+            objective: crate::cmd::stability::objective_name(st.objective),
             samples: 0,
             falling_samples: 0,
             first_fall: None,

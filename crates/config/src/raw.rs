@@ -279,6 +279,7 @@ impl Default for RawDynamics {
 #[serde(rename_all = "kebab-case")]
 pub(crate) enum RawObjective {
     MinNorm,
+    MinTorque,
     MaxMargin,
 }
 

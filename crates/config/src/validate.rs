@@ -753,6 +753,7 @@ fn stability(
     )?;
     let objective = match *surface.objective.get_ref() {
         RawObjective::MinNorm => tripod_contact::Objective::MinNorm,
+        RawObjective::MinTorque => tripod_contact::Objective::MinTorque,
         RawObjective::MaxMargin => tripod_contact::Objective::MaxMargin,
     };
     let mut contacts = [tripod_contact::Contact::IDEAL_POINT; 3];

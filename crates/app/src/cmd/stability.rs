@@ -7,21 +7,25 @@
 //! links, its moment about the CG) placed at the CG `(x, y, h)`, plus the
 //! out-of-plane weight `-M g_z` there. Assumption (the planar model has no
 //! link heights): every body's centre of mass is at the trunk's height `h`
-//! and the out-of-plane weight acts at the CG. The solve is not in the
-//! control tick (its barrier path costs about 1 ms, docs/stability.md §9),
-//! nor in the CSV.
+//! and the out-of-plane weight acts at the CG. One warm
+//! [`tripod_contact::Solver`] solves every sample in time order (the
+//! objective's distribution, then the safety factor; docs/stability.md §9).
 
 use crate::AppError;
 use serde::Serialize;
 use std::fmt::Write as _;
 use tripod_config::{RobotConfig, Stability};
 use tripod_contact::{
-    ContactProblem, Error as CErr, Objective, SafetyFactor, Vec3, safety_factor, solve,
+    ContactProblem, Error as CErr, LegTorque, Matrix2, Objective, SafetyFactor, Solution, Solver,
+    Vec3,
 };
+use tripod_dynamics::DynamicsModel;
 use tripod_sim::{Controller, Tick, TickData, tick};
 
-/// Samples per second of the stability analysis (the barrier path costs
-/// about 1 ms a sample, so the gait check's 1 kHz would take seconds).
+/// Samples per second of the stability analysis: one cycle at 100 Hz
+/// (601 samples of the paper's 6 s cycle; the figures in docs/stability.md
+/// are at this rate). `tripod simulate` gives the same outputs at its own
+/// rate, 1 kHz by default.
 pub const RATE_HZ: f64 = 100.0;
 
 /// One stage's figures.
@@ -98,6 +102,50 @@ pub fn problem(st: &Stability, mass: f64, out: &Tick) -> ContactProblem {
     )
 }
 
+/// The objective's name as the config spells it (`surface.objective`).
+pub(crate) fn objective_name(o: Objective) -> &'static str {
+    match o {
+        Objective::MaxMargin => "max-margin",
+        Objective::MinTorque => "min-torque",
+        _ => "min-norm",
+    }
+}
+
+/// The contact solve of one tick under the config's objective, started
+/// from `solver`'s previous call (consecutive samples of a run: a warm
+/// start, docs/stability.md section 4). `min-torque` takes each support
+/// leg's foot Jacobian, turned into `{W}` by the trunk's heading (`J_W = R(psi)
+/// J_B`: the leg's `-J_B^T F_B` is `-(R J_B)^T F_W`), and its joint torques
+/// without the foot's part (inertial, Coriolis, gravity and trunk-motion
+/// parts of the tick). Allocates nothing.
+///
+/// # Errors
+/// Those of [`tripod_contact::Solver::solve`] and
+/// [`tripod_contact::Solver::solve_min_torque`] (a fall among them).
+pub fn solve_tick(
+    solver: &mut Solver,
+    objective: Objective,
+    p: &ContactProblem,
+    out: &Tick,
+    dynamics: &DynamicsModel,
+) -> Result<Solution, CErr> {
+    if objective != Objective::MinTorque {
+        return solver.solve(p, objective);
+    }
+    let (sn, cs) = out.gait.heading.sin_cos();
+    let turn = Matrix2::new(cs, -sn, sn, cs);
+    let legs: [LegTorque; 3] = std::array::from_fn(|i| {
+        let t = &out.torques.legs[i];
+        LegTorque {
+            jacobian: turn * dynamics.legs()[i].leg().jacobian_at(&out.gait.legs[i].pose),
+            torque: std::array::from_fn(|k| {
+                t.inertial[k] + t.coriolis[k] + t.gravity[k] + t.body[k]
+            }),
+        }
+    });
+    solver.solve_min_torque(p, &legs)
+}
+
 /// The analysis over one cycle; `None` without contacts. A fall is an error
 /// (exit 4, one line) unless `allow_falls`.
 pub(crate) fn analyse(
@@ -130,6 +178,7 @@ pub(crate) fn analyse(
     let mut min_s: Option<(f64, f64)> = None;
     let mut max_line: Option<(f64, f64)> = None;
     let mut no_scaling_holds = false;
+    let mut solver = Solver::new();
     for k in 0..n {
         let t = ctrl.tick_time(k, RATE_HZ);
         tick(&ctrl, &mut data, t, &mut out).map_err(sim)?;
@@ -142,7 +191,7 @@ pub(crate) fn analyse(
                 .map(|i| i + 1)
                 .collect();
         }
-        match solve(&p, st.objective) {
+        match solve_tick(&mut solver, st.objective, &p, &out, ctrl.dynamics()) {
             Ok(sol) => {
                 for i in 0..3 {
                     if p.feet[i].in_contact {
@@ -168,7 +217,7 @@ pub(crate) fn analyse(
             }
             Err(e) => return Err(fall_err(cfg, format!("t = {t:.3} s: contact solver: {e}"))),
         }
-        match safety_factor(&p) {
+        match solver.safety_factor(&p) {
             Ok(Some(SafetyFactor::Finite(s))) => {
                 if sg.min_safety_factor.is_none_or(|v| s < v) {
                     sg.min_safety_factor = Some(s);
@@ -196,10 +245,7 @@ pub(crate) fn analyse(
         samples: n,
         gravity_m_s2: [st.gravity.x, st.gravity.y, st.gravity.z],
         safety_factor: st.safety_factor,
-        objective: match st.objective {
-            Objective::MaxMargin => "max-margin",
-            _ => "min-norm",
-        },
+        objective: objective_name(st.objective),
         stages,
         falling_samples: falling,
         smallest_holding_n: smallest,
@@ -279,4 +325,47 @@ pub(crate) fn render_report(s: &StabilityJson) -> String {
         n(s.smallest_holding_n[2], "N")
     );
     o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tick of the cups config followed by its contact problem and the
+    /// warm solves `tripod simulate` does at every sample (each objective's
+    /// distribution and the safety factor) allocates nothing, over the
+    /// whole cycle at 100 Hz (601 ticks, the phase changes included).
+    #[test]
+    fn the_tick_with_its_contact_solves_allocates_nothing() {
+        let cfg = tripod_config::parse(
+            "configs/hazra-hui-cups.toml",
+            include_str!("../../../../configs/hazra-hui-cups.toml"),
+        )
+        .unwrap();
+        let st = cfg.stability.unwrap();
+        let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
+        let mass = ctrl.dynamics().total_mass();
+        let mut data = TickData::new();
+        let mut out = Tick::default();
+        let mut solvers = [Solver::new(); 3];
+        let mut solved = 0;
+        let n = ctrl.tick_count(1000.0).unwrap();
+        let allocations = allocation_counter::measure(|| {
+            for k in (0..n).step_by(10) {
+                tick(&ctrl, &mut data, ctrl.tick_time(k, 1000.0), &mut out).unwrap();
+                let p = problem(&st, mass, &out);
+                for (s, o) in solvers.iter_mut().zip([
+                    Objective::MinNorm,
+                    Objective::MinTorque,
+                    Objective::MaxMargin,
+                ]) {
+                    solved += usize::from(solve_tick(s, o, &p, &out, ctrl.dynamics()).is_ok());
+                    solved += usize::from(matches!(s.safety_factor(&p), Ok(Some(_))));
+                }
+            }
+        })
+        .count_total;
+        assert_eq!(allocations, 0);
+        assert_eq!(solved, 6 * n.div_ceil(10));
+    }
 }
