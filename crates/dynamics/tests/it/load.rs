@@ -155,11 +155,13 @@ proptest! {
     /// As a foot's weight goes to 0 with the two others on the wall, its
     /// force goes to 0 and every force and torque to the two-foot result,
     /// continuously, under both rules: three decades of weight below
-    /// `1e-9` shrink the step to the limit at least a hundredfold (plus
-    /// `1e-10` of the force scale: the round-off of the 12 x 3 least
-    /// squares of `min-torque`, seen at 4e-11), which a jump at 0 cannot
-    /// do; and a weight just below 1 meets 1 (the unweighted branch) the
-    /// same way. (A bound in units of the force scale at one weight fails
+    /// `1e-9` shrink the step to the limit at least a hundredfold (plus a
+    /// round-off floor at the weight `1e-12`: `min-torque`'s least squares
+    /// weighs the leaving foot's rows by `sqrt(rho) = sqrt(1 / w - 1) |J|`,
+    /// 1e6 here, so its round-off is about `eps / sqrt(w)` = 2.2e-10 of the
+    /// force scale; seen at 4e-11 and 1.05e-10, the floor is 4 times that),
+    /// which a jump at 0 cannot do; and a weight just below 1 meets 1 (the
+    /// unweighted branch) the same way (floor `1e-10` of the scale). (A bound in units of the force scale at one weight fails
     /// honestly near a singular two-foot support, where the forces are
     /// continuous but steep in the weight: a proptest found 1.9e-6 of the
     /// scale at `1e-9` of weight there.)
@@ -208,8 +210,9 @@ proptest! {
         };
         let nano = at(1e-9);
         let pico = at(1e-12);
+        let floor = 4.0 * Real::EPSILON / (1e-12 as Real).sqrt() * fs;
         prop_assert!(
-            pico.feet[which].norm() <= 1e-2 * nano.feet[which].norm() + 1e-10 * fs,
+            pico.feet[which].norm() <= 1e-2 * nano.feet[which].norm() + floor,
             "leaving foot {:e} at 1e-12, {:e} at 1e-9, scale {fs:e}",
             pico.feet[which].norm(),
             nano.feet[which].norm()
@@ -217,7 +220,7 @@ proptest! {
         let (df, dt) = diff(&pico, &zero);
         let (df9, dt9) = diff(&nano, &zero);
         prop_assert!(
-            df <= 1e-2 * df9 + 1e-10 * fs && dt <= 1e-2 * dt9 + 1e-10 * ts,
+            df <= 1e-2 * df9 + floor && dt <= 1e-2 * dt9 + floor * reach_of(&model),
             "force step {df:e} (at 1e-9: {df9:e}), torque step {dt:e} (at 1e-9: {dt9:e}), scale {fs:e}"
         );
         // Near weight 1: the penalised branch meets the unweighted one.
