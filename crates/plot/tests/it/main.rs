@@ -477,9 +477,17 @@ fn in_a_browser_the_page_shows_and_the_slider_moves_the_robot() {
         (1.0..=2.5).contains(&t),
         "after 2 s of play the time is {t} s"
     );
+    // `data-t` is the time to 3 decimals and the clock shows it to 2, both
+    // rounded from the same unrounded time in [t - 0.0005, t + 0.0005], so
+    // the clock reads one of the two 2-decimal roundings of that interval's
+    // ends (one reading of 2.0151 s is data-t 2.015 and the clock 2.02).
+    let (lo, hi) = (
+        format!("t = {:.2} s", t - 5e-4),
+        format!("t = {:.2} s", t + 5e-4),
+    );
     assert!(
-        dom.contains(&format!("t = {t:.2} s")),
-        "no clock reading {t:.2} s"
+        dom.contains(&lo) || dom.contains(&hi),
+        "no clock reading \"{lo}\" or \"{hi}\" (data-t {t})"
     );
 
     // The page fits its window, narrow or wide: nothing sticks out sideways.
