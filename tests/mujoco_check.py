@@ -12,7 +12,10 @@ Runs `tripod export mjcf` and `tripod export controls` (1 kHz) and checks:
    foot site on the config's foothold;
 1. inverse dynamics (mj_inverse) along tripod's trajectory, constraints off,
    less J_foot^T f with tripod's foot forces f, gives tripod's joint torques,
-   and leaves no in-plane force or turning moment on the trunk;
+   and leaves no in-plane force or turning moment on the trunk; the same on
+   a turning trunk (configs/hazra-hui-arc90.toml, two strokes, and
+   configs/hazra-hui-spot.toml, one cycle; the trunk's yaw, rate and
+   acceleration from the export's heading columns);
 2. forward simulation with tripod's feed-forward torques plus a weak PD, the
    support feet held by the model's welds (leg<i>_hold), climbs the cycle:
    the trunk's largest path error, the feet's landing errors and the
@@ -124,20 +127,33 @@ def load_controls(path):
     return a
 
 
+def heading(r):
+    """The trunk's yaw, its rate and acceleration (0 when the export has no heading columns)."""
+    if "body_heading_rad" not in r.dtype.names:
+        return 0.0, 0.0, 0.0
+    return r["body_heading_rad"], r["body_heading_rate_rad_s"], r["body_heading_acc_rad_s2"]
+
+
 def state(m, r, c):
-    """qpos, qvel, qacc of one control row (the ankles keep the feet's axes on the wall's)."""
+    """qpos, qvel, qacc of one control row (the ankles keep the feet's axes on the wall's).
+
+    A turning trunk: the free joint's quaternion is the yaw psi about the wall
+    normal; its angular velocity and acceleration (body frame, here the same
+    z axis) are psi' and psi''; each ankle takes -psi as well."""
     qpos, qvel, qacc = np.zeros(m.nq), np.zeros(m.nv), np.zeros(m.nv)
+    psi = heading(r)
     qpos[0:3] = r["body_x_m"], r["body_y_m"], r["body_z_m"]
-    qpos[3:7] = 1, 0, 0, 0
+    qpos[3:7] = math.cos(psi[0] / 2), 0, 0, math.sin(psi[0] / 2)
     qvel[0:2] = r["body_vx_m_s"], r["body_vy_m_s"]
     qacc[0:2] = r["body_ax_m_s2"], r["body_ay_m_s2"]
+    qvel[5], qacc[5] = psi[1], psi[2]
     for i in (1, 2, 3):
         mount = math.radians(c["legs"][i - 1]["mount_deg"])
         vals = {}
         for k, key in ((0, "q"), (1, "qd"), (2, "qdd")):
             unit = ("rad", "rad_s", "rad_s2")[k]
             h, kn = r[f"leg{i}_{key}1_{unit}"], r[f"leg{i}_{key}2_{unit}"]
-            vals[k] = (h, kn, -(h + kn) - (mount if k == 0 else 0.0))
+            vals[k] = (h, kn, -(h + kn) - psi[k] - (mount if k == 0 else 0.0))
         for name, j in (("hip", 0), ("knee", 1), ("ankle", 2)):
             jt = m.joint(f"leg{i}_{name}")
             qpos[jt.qposadr[0]] = vals[0][j]
@@ -146,7 +162,7 @@ def state(m, r, c):
     return qpos, qvel, qacc
 
 
-def check_inverse(m0, rows, c):
+def check_inverse(m0, rows, c, label="inverse"):
     m = m0  # a copy would do; the pivots are zeroed for the exact comparison, then restored
     saved = (m.body_mass.copy(), m.body_inertia.copy(), m.dof_armature.copy())
     m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
@@ -185,13 +201,40 @@ def check_inverse(m0, rows, c):
         figures[pivots] = (worst_tau, worst_plane, worst_out, worst_ankle, n)
     m.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
     t, p, o, a, n = figures["zeroed"]
-    print(f"inverse: largest |mj_inverse - J^T f - tripod| over {n} joint torques: {t:.3e} N m (pivots zeroed)")
-    print(f"inverse: largest in-plane force/turning moment left on the trunk: {p:.3e} N, N m")
-    print(f"inverse: out of the wall's plane (not in tripod's planar model; the adhesion must supply it):"
+    print(f"{label}: largest |mj_inverse - J^T f - tripod| over {n} joint torques: {t:.3e} N m (pivots zeroed)")
+    print(f"{label}: largest in-plane force/turning moment left on the trunk: {p:.3e} N, N m")
+    print(f"{label}: out of the wall's plane (not in tripod's planar model; the adhesion must supply it):"
           f" |Fz| <= {o[0]:.3e} N, |Mx| <= {o[1]:.3e} N m, |My| <= {o[2]:.3e} N m")
     t1, p1, _, a1, _ = figures["1 mg"]
-    print(f"inverse: with the 1 mg foot pivots as exported: {t1:.3e} N m, trunk {p1:.3e}, pivots {a1:.3e} N m")
+    print(f"{label}: with the 1 mg foot pivots as exported: {t1:.3e} N m, trunk {p1:.3e}, pivots {a1:.3e} N m")
     return t < TOL_TORQUE and p < TOL_TRUNK
+
+
+def check_turning():
+    """Check 1 on a turning trunk, with the export's heading columns at 1 kHz:
+    configs/hazra-hui-arc90.toml, two strokes (the trunk follows the arc's tangent at a
+    constant rate while it moves), and configs/hazra-hui-spot.toml, one cycle (a quintic
+    schedule in time: the yaw's acceleration too)."""
+    ok = True
+    for name, cycles in (("arc90", "2"), ("spot", "1")):
+        path = os.path.join(HERE, "..", "configs", f"hazra-hui-{name}.toml")
+        c = tomllib.load(open(path, "rb"))
+        with tempfile.TemporaryDirectory() as cwd:
+            tripod("export", "mjcf", path, "-o", "m.xml", cwd=cwd)
+            tripod("export", "controls", path, "-o", "c.csv", "--rate", "1000", "--cycles", cycles, cwd=cwd)
+            rows = load_controls(os.path.join(cwd, "c.csv"))
+            m = mujoco.MjModel.from_xml_path(os.path.join(cwd, "m.xml"))
+        label = f"inverse ({name}, turning trunk)"
+        if "body_heading_rad" not in rows.dtype.names:
+            print(f"{label}: the export has no heading columns")
+            ok = False
+            continue
+        turned = math.degrees(np.abs(rows["body_heading_rad"]).max())
+        rate = np.abs(rows["body_heading_rate_rad_s"]).max()
+        acc = np.abs(rows["body_heading_acc_rad_s2"]).max()
+        print(f"{label}: {len(rows)} rows, the trunk turns {turned:.3f} deg, at up to {rate:.4f} rad/s and {acc:.4f} rad/s^2")
+        ok &= check_inverse(m, rows, c, label)
+    return ok
 
 
 def check_urdf_import(urdf, mjcf_model, g):
@@ -558,6 +601,7 @@ def main():
         m = mujoco.MjModel.from_xml_path(model_path)
         ok = check_model(m, c, links, trunk, g)
         ok &= check_inverse(m, rows, c)
+        ok &= check_turning()
         urdf_path = os.path.join(cwd, "tripod.urdf")
         tripod("export", "urdf", CONFIG, "-o", urdf_path, cwd=cwd)
         ok &= check_urdf_import(urdf_path, m, g)

@@ -252,9 +252,20 @@ pub fn mjcf(cfg: &RobotConfig, opts: &MjcfOptions) -> Result<String, Error> {
         num(a)
     );
     let body = start.gait.body;
+    // The trunk's start yaw about the wall normal (0 unless a `[path]`
+    // heading schedule starts turned): the free joint's quaternion, in the
+    // body (its qpos0) and the keyframe; the paper's robot's export is the
+    // same bytes as before.
+    let psi0 = start.gait.heading;
+    let (s0, c0) = (psi0 / 2.0).sin_cos();
+    let turned = if psi0 == 0.0 {
+        String::new()
+    } else {
+        format!(" quat=\"{} 0 0 {}\"", num(c0), num(s0))
+    };
     let _ = writeln!(
         out,
-        "    <body name=\"trunk\" pos=\"{}\">",
+        "    <body name=\"trunk\" pos=\"{}\"{turned}>",
         num3(body.into())
     );
     let _ = writeln!(out, "      <freejoint name=\"trunk\"/>");
@@ -270,7 +281,7 @@ pub fn mjcf(cfg: &RobotConfig, opts: &MjcfOptions) -> Result<String, Error> {
     );
     let _ = writeln!(out, "      <site name=\"cg\" size=\"{}\"/>", num(rho));
     let link_r = (a / 40.0).min(rho);
-    let mut qpos = format!("{} 1 0 0 0", num3(body.into()));
+    let mut qpos = format!("{} {} 0 0 {}", num3(body.into()), num(c0), num(s0));
     for (i, leg) in legs.iter().enumerate() {
         let n = i + 1;
         let p = leg.params();
@@ -359,8 +370,9 @@ pub fn mjcf(cfg: &RobotConfig, opts: &MjcfOptions) -> Result<String, Error> {
         let _ = writeln!(out, "{ind}</body>");
         let _ = writeln!(out, "        </body>");
         let _ = writeln!(out, "      </body>");
-        // The pivot keeps the foot body's axes along the wall's.
-        let ankle = -(p.mount + q[0] + q[1]);
+        // The pivot keeps the foot body's axes along the wall's (the
+        // trunk turned by psi0).
+        let ankle = -(psi0 + p.mount + q[0] + q[1]);
         let _ = write!(qpos, " {} {} {}", num(q[0]), num(q[1]), num(ankle));
     }
     let _ = writeln!(out, "    </body>");

@@ -460,3 +460,62 @@ fn the_mjcf_refuses_a_negative_or_non_finite_friction_or_tilt_arm() {
         );
     }
 }
+
+/// A trunk that starts turned (the spot turn's schedule shifted to start at
+/// 30 degrees): the MJCF's trunk and keyframe carry the start yaw, each
+/// ankle keeps its foot's axes along the wall's, and the feet's chain
+/// (hip, link 1, link 2, computed here from the exported numbers) ends on
+/// tripod's start footholds; the default export has no turned trunk.
+#[test]
+fn a_trunk_that_starts_turned_is_turned_in_the_mjcf() {
+    let text = include_str!("../../../../configs/hazra-hui-spot.toml");
+    let from = "heading_points = [[0.0, 0.0], [6.0, 20.0]]";
+    assert!(text.contains(from));
+    let text = text.replace(from, "heading_points = [[0.0, 30.0], [6.0, 50.0]]");
+    let cfg = tripod_config::parse("spot-30.toml", &text).unwrap();
+    let xml = mjcf(&cfg, &MjcfOptions::new(&cfg)).unwrap();
+    let doc = Document::parse(&xml).unwrap();
+    let c = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
+    let mut data = TickData::new();
+    let mut s = Tick::default();
+    tick(&c, &mut data, 0.0, &mut s).unwrap();
+    let psi0 = s.gait.heading;
+    assert!(
+        (psi0 - 30f64.to_radians()).abs() < 1e-15,
+        "start heading {psi0}"
+    );
+    let quat = [(psi0 / 2.0).cos(), 0.0, 0.0, (psi0 / 2.0).sin()];
+    assert_eq!(nums(attr(&doc, "body", "trunk", "quat")), quat);
+    let key = doc.descendants().find(|x| x.has_tag_name("key")).unwrap();
+    let qpos = nums(key.attribute("qpos").unwrap());
+    assert_eq!(qpos[3..7], quat);
+    let rot = |a: f64, v: [f64; 2]| {
+        let (sn, cs) = a.sin_cos();
+        [cs * v[0] - sn * v[1], sn * v[0] + cs * v[1]]
+    };
+    for (i, leg) in cfg.robot.legs().iter().enumerate() {
+        let p = leg.params();
+        let [hip, knee, ankle] = [qpos[7 + 3 * i], qpos[8 + 3 * i], qpos[9 + 3 * i]];
+        assert!(
+            (psi0 + p.mount + hip + knee + ankle).abs() < 1e-15,
+            "leg {}",
+            i + 1
+        );
+        // The chain in the trunk's frame, then turned and moved to the CG.
+        let h = nums(attr(&doc, "body", &format!("leg{}_link1", i + 1), "pos"));
+        let a1 = rot(p.mount + hip, [p.l1, 0.0]);
+        let a2 = rot(p.mount + hip + knee, [p.l2, 0.0]);
+        let local = [h[0] + a1[0] + a2[0], h[1] + a1[1] + a2[1]];
+        let w = rot(psi0, local);
+        let foot = s.gait.legs[i].foot_world;
+        let err = ((qpos[0] + w[0] - foot.x).powi(2) + (qpos[1] + w[1] - foot.y).powi(2)).sqrt();
+        assert!(err < 1e-12, "leg {}: foot {err:e} m off tripod's", i + 1);
+    }
+    let plain = mjcf(&paper(), &MjcfOptions::new(&paper())).unwrap();
+    let doc = Document::parse(&plain).unwrap();
+    let trunk = doc
+        .descendants()
+        .find(|n| n.has_tag_name("body") && n.attribute("name") == Some("trunk"))
+        .unwrap();
+    assert_eq!(trunk.attribute("quat"), None);
+}
