@@ -15,7 +15,8 @@ Runs `tripod export mjcf` and `tripod export controls` (1 kHz) and checks:
    and leaves no in-plane force or turning moment on the trunk; the same on
    a turning trunk (configs/hazra-hui-arc90.toml, two strokes, and
    configs/hazra-hui-spot.toml, one cycle; the trunk's yaw, rate and
-   acceleration from the export's heading columns);
+   acceleration from the export's heading columns), where check 2 (welds
+   only) also runs and the trunk's yaw must follow tripod's heading;
 2. forward simulation with tripod's feed-forward torques plus a weak PD, the
    support feet held by the model's welds (leg<i>_hold), climbs the cycle:
    the trunk's largest path error, the feet's landing errors and the
@@ -67,6 +68,7 @@ TOL_TORQUE = 1e-12      # N m: two double-precision Newton-Euler passes
 TOL_TRUNK = 1e-12       # N, N m: tripod's foot forces balance the motion
 TOL_PATH = 1.0          # mm: forward simulation, largest trunk path error
 TOL_LANDING = 1.0       # mm: forward simulation, largest foot landing error
+TOL_HEADING = 0.5       # deg: forward simulation of a turning trunk, largest yaw error
 KP, KD = 0.05, 0.0015   # N m/rad, N m s/rad: the weak PD on every joint
 
 
@@ -211,7 +213,7 @@ def check_inverse(m0, rows, c, label="inverse"):
 
 
 def check_turning():
-    """Check 1 on a turning trunk, with the export's heading columns at 1 kHz:
+    """Checks 1 and 2 (welds only) on a turning trunk, with the export's heading columns at 1 kHz:
     configs/hazra-hui-arc90.toml, two strokes (the trunk follows the arc's tangent at a
     constant rate while it moves), and configs/hazra-hui-spot.toml, one cycle (a quintic
     schedule in time: the yaw's acceleration too)."""
@@ -234,6 +236,14 @@ def check_turning():
         acc = np.abs(rows["body_heading_acc_rad_s2"]).max()
         print(f"{label}: {len(rows)} rows, the trunk turns {turned:.3f} deg, at up to {rate:.4f} rad/s and {acc:.4f} rad/s^2")
         ok &= check_inverse(m, rows, c, label)
+        # Check 2's forward simulation (welds only) on the turning trunk.
+        path, landing, share, tilt = simulate(m, rows, c, False)
+        worst = max((l[2] for l in landing), default=0.0)
+        yaw = simulate.heading_err_deg
+        print(f"forward ({name}, turning trunk, welds only): largest trunk path error {path:.3f} mm; largest heading"
+              f" error {yaw:.4f} deg (tolerance {TOL_HEADING}); trunk tilt at the end {tilt:.3f} deg; feed-forward share"
+              f" {100 * share:.2f} %; largest landing error {worst:.3f} mm over {len(landing)} landings")
+        ok &= path < TOL_PATH and worst < TOL_LANDING and yaw < TOL_HEADING
     return ok
 
 
@@ -286,7 +296,8 @@ def simulate(m, rows, c, contacts, welds=True):
     adhesion = [m.actuator(f"leg{i}_adhesion").id for i in (1, 2, 3)]
     cols = lambda key, unit: [f"leg{i}_{key}{j}_{unit}" for i in (1, 2, 3) for j in (1, 2)]
     q_cols, qd_cols, tau_cols = cols("q", "rad"), cols("qd", "rad_s"), cols("tau", "Nm")
-    path_err, landing, ff_sum, pd_sum, off_wall = 0.0, [], 0.0, 0.0, 0.0
+    path_err, landing, ff_sum, pd_sum, off_wall, yaw_err = 0.0, [], 0.0, 0.0, 0.0, 0.0
+    trunk = m.body("trunk").id
 
     def row_at(t):
         k = min(int(round(t / (t_rows[1] - t_rows[0]))), len(rows) - 1)
@@ -328,6 +339,8 @@ def simulate(m, rows, c, contacts, welds=True):
                 off_wall = max(off_wall, 1000 * abs(d.site(f"leg{i + 1}_foot").xpos[2]))
         want_body = np.array([r["body_x_m"], r["body_y_m"], r["body_z_m"]])
         path_err = max(path_err, 1000 * np.linalg.norm(d.body("trunk").xpos - want_body))
+        R = d.xmat[trunk]  # row-major: the trunk's yaw about the wall normal is atan2(R10, R00)
+        yaw_err = max(yaw_err, abs(math.remainder(math.atan2(R[3], R[0]) - heading(r)[0], 2 * math.pi)))
         if k < steps:
             mujoco.mj_step(m, d)
     r = rows[-1]
@@ -335,8 +348,10 @@ def simulate(m, rows, c, contacts, welds=True):
         if not hold[i]:  # a foot that lands at the very end
             target = np.array([r[f"leg{i + 1}_foot_x_m"], r[f"leg{i + 1}_foot_y_m"], 0.0])
             landing.append((i + 1, d.time, 1000 * np.linalg.norm(d.site(f"leg{i + 1}_foot").xpos - target)))
-    tilt = 2 * math.degrees(math.acos(min(1.0, abs(d.body("trunk").xquat[0]))))
+    # The angle between the trunk's normal and the wall's (its yaw left out).
+    tilt = math.degrees(math.acos(max(-1.0, min(1.0, d.xmat[trunk][8]))))
     simulate.off_wall_mm = off_wall
+    simulate.heading_err_deg = math.degrees(yaw_err)
     return path_err, landing, ff_sum / (ff_sum + pd_sum), tilt
 
 
