@@ -237,13 +237,13 @@ def check_turning():
         print(f"{label}: {len(rows)} rows, the trunk turns {turned:.3f} deg, at up to {rate:.4f} rad/s and {acc:.4f} rad/s^2")
         ok &= check_inverse(m, rows, c, label)
         # Check 2's forward simulation (welds only) on the turning trunk.
-        path, landing, share, tilt = simulate(m, rows, c, False)
+        err, landing, share, tilt = simulate(m, rows, c, False)
         worst = max((l[2] for l in landing), default=0.0)
         yaw = simulate.heading_err_deg
-        print(f"forward ({name}, turning trunk, welds only): largest trunk path error {path:.3f} mm; largest heading"
+        print(f"forward ({name}, turning trunk, welds only): largest trunk path error {err:.3f} mm; largest heading"
               f" error {yaw:.4f} deg (tolerance {TOL_HEADING}); trunk tilt at the end {tilt:.3f} deg; feed-forward share"
               f" {100 * share:.2f} %; largest landing error {worst:.3f} mm over {len(landing)} landings")
-        ok &= path < TOL_PATH and worst < TOL_LANDING and yaw < TOL_HEADING
+        ok &= err < TOL_PATH and worst < TOL_LANDING and yaw < TOL_HEADING
     return ok
 
 
