@@ -332,6 +332,82 @@ proptest! {
     }
 }
 
+/// The stability keys of `configs/hazra-hui-cups.toml` (`[surface]` and
+/// each leg's `[legs.contact]`, and keys a model does not take or nobody
+/// does), for the proptest below.
+pub(crate) fn contact_keys() -> Vec<Vec<Seg>> {
+    let mut out = Vec::new();
+    for k in ["gravity", "safety_factor", "objective", "inclination"] {
+        out.push(vec![Seg::Key("surface".into()), Seg::Key(k.into())]);
+    }
+    for i in 0..3 {
+        for k in [
+            "model",
+            "radius",
+            "holding_force",
+            "vacuum",
+            "mu",
+            "moment_capacity",
+            "twist_capacity",
+            "bogus",
+        ] {
+            out.push(vec![
+                Seg::Key("legs".into()),
+                Seg::Index(i),
+                Seg::Key("contact".into()),
+                Seg::Key(k.into()),
+            ]);
+        }
+    }
+    out
+}
+
+fn contact_value() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        2 => value(),
+        2 => prop::sample::select(&["point", "suction-cup", "pad", "magnet", "min-norm", "min-torque", "max-margin", ""][..])
+            .prop_map(|s| Value::String(s.to_string())),
+        // Small and tiny positive numbers: the arms, frictions and vacuums
+        // that sit at the edges of the ranges.
+        6 => prop::sample::select(&[1e-12, 1e-9, 2e-7, 1e-4, 0.005, 0.01, 0.5, 1.0, 3.0, 20.0, 6e4][..])
+            .prop_map(Value::Float),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    /// Arbitrary values at the contact and surface keys: the loader never
+    /// panics, an accepted config goes through `check` and a coarse
+    /// `simulate` under the error contract (a fall is exit 4, with one
+    /// line), and a refused one names the file.
+    #[test]
+    fn arbitrary_contact_values_never_panic(
+        edits in prop::collection::vec((prop::sample::select(contact_keys()), contact_value()), 1..3)
+    ) {
+        scratch();
+        let base = include_str!("../../configs/hazra-hui-cups.toml");
+        let mut doc = Value::Table(base.parse().unwrap());
+        for (path, v) in &edits {
+            set(&mut doc, path, v.clone());
+        }
+        let Ok(text) = toml::to_string(&doc) else { return Ok(()) };
+        if let Err(e) = tripod_config::parse("fuzz-contact.toml", &text) {
+            prop_assert!(e.to_string().starts_with("fuzz-contact.toml"), "{e}");
+            return Ok(());
+        }
+        let path = scratch().join("fuzz-contact.toml");
+        std::fs::write(&path, &text).unwrap();
+        let p = path.display().to_string();
+        for args in [
+            vec!["check", &p, "--format", "json"],
+            vec!["simulate", &p, "--rate", "5", "--out", "fuzz-contact-out"],
+        ] {
+            let _ = run(&args.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
+        }
+    }
+}
+
 /// `gait.transfer_time` (docs/gait.md "Load transfer"): out of range, NaN,
 /// not below `cycle_time / 3`, a string or misspelt is exit 3 naming the
 /// file and the key; a transfer up to just below the stage time is a

@@ -210,8 +210,11 @@ pub const VACUUM: Bound = Bound {
     min: End::Open(0.0),
     ..Bound::closed(0.0, 1e6, "Pa")
 };
-/// `legs[i].contact.mu`.
-pub const FRICTION: Bound = Bound::closed(0.0, 10.0, "");
+/// `legs[i].contact.mu`: 0.01 (below PTFE on steel, about 0.04) to 10.
+/// Not 0: every contact the config describes has a holding force (0 for a
+/// point foot that only rests), and the solver needs friction to limit
+/// the tangential force of such a foot.
+pub const FRICTION: Bound = Bound::closed(0.01, 10.0, "");
 /// `legs[i].contact.moment_capacity`, `legs[i].contact.twist_capacity`.
 pub const MOMENT_CAPACITY: Bound = Bound::closed(0.0, 1e4, "N m");
 

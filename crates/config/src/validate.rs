@@ -801,17 +801,39 @@ fn contact(cx: &Ctx<'_>, c: &S<RawContact>, i: usize) -> Result<tripod_contact::
         if let Some(v) = v
             && !allowed.contains(&k)
         {
-            return Err(cx.value_err(
+            let (line, column) = line_col(cx.text, v.span().start);
+            return Err(Error::Parse {
+                file: cx.file.to_string(),
+                line,
+                column,
+                key: key(k),
+                message: format!(
+                    "model \"{model_name}\" takes no such key (its keys: {})",
+                    allowed.join(", ")
+                ),
+            });
+        }
+    }
+    // A nonzero moment arm far below the foot's size (tripod_contact::
+    // MIN_ARM_RATIO), named at the key that gives it.
+    let thin = |v: &Option<S<Real>>, k: &str, holding: Real, size: Real, what: &str| {
+        let min = tripod_contact::MIN_ARM_RATIO * size;
+        match v {
+            Some(v) if *v.get_ref() > 0.0 && *v.get_ref() / holding < min => Err(cx.value_err(
                 v.span(),
                 &key(k),
                 number(*v.get_ref()),
                 format!(
-                    "no such key for model \"{model_name}\" (its keys: {})",
-                    allowed.join(", ")
+                    "0 (none), or at least {} N m: an arm ({k} / holding force) of 1e-6 of \
+                     {what}, {} m; this one is {} m",
+                    number(min * holding),
+                    number(min),
+                    number(*v.get_ref() / holding)
                 ),
-            ));
+            )),
+            _ => Ok(()),
         }
-    }
+    };
     let need = |v: &Option<S<Real>>, k: &str, b: &Bound| -> Result<Real, Error> {
         match v {
             Some(v) => cx.num(v, &key(k), b),
@@ -869,6 +891,31 @@ fn contact(cx: &Ctx<'_>, c: &S<RawContact>, i: usize) -> Result<tripod_contact::
                 "moment_capacity",
                 &bounds::MOMENT_CAPACITY,
             )?;
+            let force = match holding {
+                Holding::Force(f) => f,
+                Holding::Vacuum(dp) => dp * std::f64::consts::PI * radius * radius,
+            };
+            if let (Holding::Vacuum(dp), Some(v)) = (holding, &r.vacuum)
+                && !HOLDING_FORCE_OF_VACUUM.contains(force)
+            {
+                return Err(cx.value_err(
+                    v.span(),
+                    &key("vacuum"),
+                    number(dp),
+                    format!(
+                        "a holding force vacuum * pi * radius^2 {}; this one is {} N",
+                        HOLDING_FORCE_OF_VACUUM.describe(),
+                        number(force)
+                    ),
+                ));
+            }
+            thin(
+                &r.moment_capacity,
+                "moment_capacity",
+                force,
+                radius,
+                "the radius",
+            )?;
             Contact::suction_cup(&SuctionCup {
                 radius,
                 holding,
@@ -876,25 +923,60 @@ fn contact(cx: &Ctx<'_>, c: &S<RawContact>, i: usize) -> Result<tripod_contact::
                 moment_capacity,
             })
         }
-        RawContactModel::Pad => Contact::pad(&Pad {
-            holding: need(&r.holding_force, "holding_force", &bounds::HOLDING_FORCE)?,
-            mu,
-            moment_capacity: need(
+        RawContactModel::Pad => {
+            let holding = need(&r.holding_force, "holding_force", &bounds::HOLDING_FORCE)?;
+            let moment_capacity = need(
                 &r.moment_capacity,
                 "moment_capacity",
                 &bounds::MOMENT_CAPACITY,
-            )?,
-            twist_capacity: opt(
+            )?;
+            let twist_capacity = opt(
                 &r.twist_capacity,
                 "twist_capacity",
                 &bounds::MOMENT_CAPACITY,
-            )?,
-        }),
+            )?;
+            let rho = moment_capacity / holding;
+            let kappa = twist_capacity.map_or(2.0 / 3.0 * mu * rho, |t| t / holding);
+            let size = rho.max(kappa);
+            thin(
+                &r.moment_capacity,
+                "moment_capacity",
+                holding,
+                size,
+                "the larger arm",
+            )?;
+            thin(
+                &r.twist_capacity,
+                "twist_capacity",
+                holding,
+                size,
+                "the larger arm",
+            )?;
+            Contact::pad(&Pad {
+                holding,
+                mu,
+                moment_capacity,
+                twist_capacity,
+            })
+        }
     };
-    // Every value is in range here, so the model accepts it; a holding force
-    // a vacuum makes too small or too large is the one case left.
-    built.map_err(|e| cx.value_err(c.span(), &key("vacuum"), "?".into(), e.to_string()))
+    // Every value is in range here and the arms are checked above, so the
+    // model accepts it; should it not, its reason is named at the section.
+    built.map_err(|e| {
+        let (line, column) = line_col(cx.text, c.span().start);
+        Error::Parse {
+            file: cx.file.to_string(),
+            line,
+            column,
+            key: format!("legs[{}].contact", i + 1),
+            message: e.to_string(),
+        }
+    })
 }
+
+/// The holding force a cup's `vacuum` gives, `vacuum * pi * radius^2`: the
+/// range of `holding_force`.
+const HOLDING_FORCE_OF_VACUUM: Bound = bounds::HOLDING_FORCE;
 
 // ---- [motors] (docs/motors.md, section 6) ----
 

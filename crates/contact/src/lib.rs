@@ -78,7 +78,7 @@ mod program;
 mod solve;
 
 pub use balance::{Body, Wrench3, required_wrench};
-pub use model::{Contact, Holding, Pad, SuctionCup, safety};
+pub use model::{Contact, Holding, MIN_ARM_RATIO, Pad, SuctionCup, safety};
 pub use solve::{
     ContactProblem, Fall, FallMode, Foot, FootResult, LegTorque, MAX_FEET, MIN_TORQUE_DELTA,
     Objective, Path, Quantity, SafetyFactor, Solution, Solver, safety_factor,

@@ -79,6 +79,25 @@ fn nonneg(name: &'static str, value: Real, allow_inf: bool) -> Result<Real, Erro
     }
 }
 
+/// The smallest nonzero moment arm (tilt or twist) a foot may have, as a
+/// fraction of its size (a cup's radius, a pad's larger arm): below it the
+/// limit's cone is too thin for the solvers' double-precision projections
+/// (an arm of 1e-11 of the radius gave a safety factor of 3e-11 where 0
+/// gives 2.9), and it carries less than a millionth of what the foot's
+/// size would. Give 0 for a foot without that moment capacity.
+pub const MIN_ARM_RATIO: Real = 1e-6;
+
+fn arm(name: &'static str, arm: Real, size: Real) -> Result<Real, Error> {
+    if arm > 0.0 && arm < MIN_ARM_RATIO * size {
+        return Err(Error::Parameter {
+            name,
+            value: arm,
+            allowed: "0, or at least 1e-6 of the foot's size (a cup's radius, a pad's larger arm), m",
+        });
+    }
+    Ok(arm)
+}
+
 impl Contact {
     /// The ideal point contact of today's planar model: any force, no
     /// moment, no limit.
@@ -109,8 +128,9 @@ impl Contact {
     /// `moment_capacity / F_s`; `kappa = (2/3) mu r`.
     ///
     /// Fails with [`Error::Parameter`] for a non-positive radius or holding
-    /// force, a negative friction coefficient or moment capacity, or any
-    /// non-finite value.
+    /// force, a negative friction coefficient or moment capacity, any
+    /// non-finite value, or a nonzero arm below [`MIN_ARM_RATIO`] of the
+    /// radius.
     pub fn suction_cup(cup: &SuctionCup) -> Result<Self, Error> {
         let r = cup.radius;
         if !(r.is_finite() && r > 0.0) {
@@ -139,8 +159,8 @@ impl Contact {
         Ok(Self {
             holding,
             mu,
-            tilt_arm: rho,
-            twist_arm: 2.0 / 3.0 * mu * r,
+            tilt_arm: arm("tilt arm (moment capacity / holding force)", rho, r)?,
+            twist_arm: arm("twist arm (2/3 mu r)", 2.0 / 3.0 * mu * r, r)?,
             size: r,
         })
     }
@@ -149,7 +169,8 @@ impl Contact {
     /// twist_capacity / F_s` or `(2/3) mu rho`.
     ///
     /// Fails with [`Error::Parameter`] for a non-positive holding force, a
-    /// negative value or a non-finite one.
+    /// negative value or a non-finite one, or a nonzero arm below
+    /// [`MIN_ARM_RATIO`] of the larger arm.
     pub fn pad(pad: &Pad) -> Result<Self, Error> {
         let holding = pad.holding;
         if !(holding.is_finite() && holding > 0.0) {
@@ -165,12 +186,13 @@ impl Contact {
             None => 2.0 / 3.0 * mu * rho,
             Some(t) => nonneg("twist capacity", t, false)? / holding,
         };
+        let size = rho.max(kappa);
         Ok(Self {
             holding,
             mu,
-            tilt_arm: rho,
-            twist_arm: kappa,
-            size: rho.max(kappa),
+            tilt_arm: arm("tilt arm (moment capacity / holding force)", rho, size)?,
+            twist_arm: arm("twist arm (twist capacity / holding force)", kappa, size)?,
+            size,
         })
     }
 

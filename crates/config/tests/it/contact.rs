@@ -64,7 +64,47 @@ fn out_of_range_values_name_key_and_range() {
     );
     let (_, m) = err(&with(&CUP.replace("mu = 0.5", "mu = -1"), ""));
     assert!(
-        m.contains("legs[1].contact.mu = -1") && m.contains("0 to 10"),
+        m.contains("legs[1].contact.mu = -1") && m.contains("0.01 to 10"),
+        "{m}"
+    );
+    // No friction at all is refused here (the solver needs it), not at the
+    // first sample as a fall.
+    let (_, m) = err(&with(&CUP.replace("mu = 0.5", "mu = 0"), ""));
+    assert!(
+        m.contains("legs[1].contact.mu = 0 ") && m.contains("0.01 to 10"),
+        "{m}"
+    );
+    // A moment arm far below the cup's radius (too thin a cone for the
+    // solvers): the key, the smallest nonzero value and the arm.
+    let (_, m) = err(&with(&format!("{CUP}\nmoment_capacity = 1e-12"), ""));
+    assert!(
+        m.contains("legs[1].contact.moment_capacity = 1e-12")
+            && m.contains("0 (none), or at least 2e-7 N m")
+            && m.contains("5e-14 m"),
+        "{m}"
+    );
+    for ok in ["0", "2e-7", "0.2"] {
+        parse(
+            "x.toml",
+            &with(&format!("{CUP}\nmoment_capacity = {ok}"), ""),
+        )
+        .unwrap();
+    }
+    let pad = "model = \"pad\"\nholding_force = 10.0\nmu = 0.5\nmoment_capacity = 0.05\ntwist_capacity = 1e-12";
+    let (_, m) = err(&with(pad, ""));
+    assert!(
+        m.contains("legs[1].contact.twist_capacity = 1e-12") && m.contains("at least 5e-8 N m"),
+        "{m}"
+    );
+    // A vacuum so small its holding force is 0 N: named at the vacuum.
+    let (_, m) = err(&with(
+        &CUP.replace("holding_force = 20.0", "vacuum = 5e-324"),
+        "",
+    ));
+    assert!(
+        m.contains("legs[1].contact.vacuum = 5e-324")
+            && m.contains("vacuum * pi * radius^2")
+            && m.contains("this one is 0 N"),
         "{m}"
     );
     let (_, m) = err(&with(CUP, "[surface]\nsafety_factor = 0.5"));
@@ -91,7 +131,7 @@ fn keys_follow_the_model() {
     );
     let (_, m) = err(&with("model = \"point\"\nmu = 0.5\nradius = 0.01", ""));
     assert!(
-        m.contains("legs[1].contact.radius") && m.contains("no such key"),
+        m.contains("legs[1].contact.radius: model \"point\" takes no such key"),
         "{m}"
     );
     let (_, m) = err(&with(&format!("{CUP}\nvacuum = 6e4"), ""));

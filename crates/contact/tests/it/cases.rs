@@ -324,3 +324,50 @@ fn bad_input_is_an_error() {
         Err(Error::NoContact)
     ));
 }
+
+/// The contact models' arms (docs/stability.md section 3): a cup's tilt arm
+/// is its radius, or `moment_capacity / F_s` when given, and its twist arm
+/// `(2/3) mu r`; a pad's are its capacities over `F_s`, the twist by
+/// default `(2/3) mu rho`. A nonzero arm below `MIN_ARM_RATIO` of the
+/// foot's size is refused (too thin a cone for the solvers), 0 is not.
+#[test]
+fn the_models_arms_and_the_thinnest_arm() {
+    use tripod_contact::{Holding, MIN_ARM_RATIO, Pad, SuctionCup};
+    let c = cup(0.02, 30.0, 0.6);
+    assert_eq!(c.tilt_arm(), 0.02);
+    assert!((c.twist_arm() - 2.0 / 3.0 * 0.6 * 0.02).abs() < 1e-18);
+    assert_eq!(c.size(), 0.02);
+    let given = |m: Real| {
+        Contact::suction_cup(&SuctionCup {
+            radius: 0.01,
+            holding: Holding::Vacuum(6e4),
+            mu: 0.5,
+            moment_capacity: Some(m),
+        })
+    };
+    let f = 6e4 * std::f64::consts::PI * 1e-4;
+    let g = given(0.05).unwrap();
+    assert!((g.holding() - f).abs() < 1e-12);
+    assert!((g.tilt_arm() - 0.05 / f).abs() < 1e-15);
+    assert_eq!(given(0.0).unwrap().tilt_arm(), 0.0);
+    let min = MIN_ARM_RATIO * 0.01 * f;
+    assert!(given(min * 1.001).is_ok());
+    let Err(Error::Parameter { name, .. }) = given(min * 0.999) else {
+        panic!("a tilt arm below 1e-6 of the radius is accepted");
+    };
+    assert!(name.contains("tilt arm"), "{name}");
+    let pad = |t: Option<Real>| {
+        Contact::pad(&Pad {
+            holding: 10.0,
+            mu: 0.3,
+            moment_capacity: 0.05,
+            twist_capacity: t,
+        })
+    };
+    let p = pad(None).unwrap();
+    assert!((p.tilt_arm() - 0.005).abs() < 1e-18);
+    assert!((p.twist_arm() - 2.0 / 3.0 * 0.3 * 0.005).abs() < 1e-18);
+    assert!((pad(Some(0.02)).unwrap().twist_arm() - 0.002).abs() < 1e-18);
+    assert!(matches!(pad(Some(1e-12)), Err(Error::Parameter { .. })));
+    assert_eq!(pad(Some(0.0)).unwrap().twist_arm(), 0.0);
+}
