@@ -335,6 +335,104 @@ mod tests {
     /// warm solves `tripod simulate` does at every sample (each objective's
     /// distribution and the safety factor) allocates nothing, over the
     /// whole cycle at 100 Hz (601 ticks, the phase changes included).
+    /// The paper's robot on 10 mm cups (the cups config), every 1 kHz
+    /// sample of its cycle, each objective: the solved foot wrenches balance
+    /// the robot in 3-D (the required wrench, six equations) to 1e-9 N and
+    /// N m, checked here from the wrenches themselves (not the solver's
+    /// residual); every foot meets its pull-off, slip, tilt and twist limits
+    /// at the safety factor (the required holding force recomputed here from
+    /// the wrench, at most the cup's); and the required wrench's in-plane
+    /// part is what the planar dynamics' foot forces carry (their sum, and
+    /// their moment about the wall normal).
+    #[test]
+    fn the_paper_cycle_balances_in_3d_at_every_sample() {
+        let cfg = tripod_config::parse(
+            "configs/hazra-hui-cups.toml",
+            include_str!("../../../../configs/hazra-hui-cups.toml"),
+        )
+        .unwrap();
+        let st = cfg.stability.unwrap();
+        let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
+        let mass = ctrl.dynamics().total_mass();
+        let mut data = TickData::new();
+        let mut out = Tick::default();
+        let mut solvers = [Solver::new(); 3];
+        let n = ctrl.tick_count(1000.0).unwrap();
+        let (mut worst_f, mut worst_m, mut worst_plane, mut worst_hold) =
+            (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let mut solves = 0;
+        for k in 0..n {
+            tick(&ctrl, &mut data, ctrl.tick_time(k, 1000.0), &mut out).unwrap();
+            let p = problem(&st, mass, &out);
+            // The planar dynamics' foot forces carry the in-plane part.
+            let (mut fp, mut mz) = (tripod_contact::Vec2::zeros(), 0.0);
+            for (i, f) in out.torques.feet.iter().enumerate() {
+                if p.feet[i].in_contact {
+                    fp += f;
+                    let q = p.feet[i].position;
+                    mz += q.x * f.y - q.y * f.x;
+                }
+            }
+            worst_plane = worst_plane
+                .max((fp.x - p.required.force.x).abs())
+                .max((fp.y - p.required.force.y).abs())
+                .max((mz - p.required.moment.z).abs());
+            for (s, o) in solvers.iter_mut().zip([
+                Objective::MinNorm,
+                Objective::MinTorque,
+                Objective::MaxMargin,
+            ]) {
+                let sol = solve_tick(s, o, &p, &out, ctrl.dynamics()).unwrap();
+                solves += 1;
+                let (mut f, mut m) = (Vec3::zeros(), Vec3::zeros());
+                for (i, r) in sol.feet.iter().enumerate() {
+                    if !p.feet[i].in_contact {
+                        assert_eq!((r.force, r.moment), (Vec3::zeros(), Vec3::zeros()));
+                        continue;
+                    }
+                    let q = p.feet[i].position;
+                    f += r.force;
+                    m += Vec3::new(q.x, q.y, 0.0).cross(&r.force) + r.moment;
+                    // Each limit at the safety factor, from the wrench.
+                    let c = st.contacts[i];
+                    let (fz, ft) = (r.force.z, r.force.x.hypot(r.force.y));
+                    let (mt, mzz) = (r.moment.x.hypot(r.moment.y), r.moment.z.abs());
+                    let need = p.safety_factor
+                        * [
+                            0.0,
+                            -fz,
+                            ft / c.mu() - fz,
+                            mt / c.tilt_arm() - fz,
+                            mzz / c.twist_arm() - fz,
+                        ]
+                        .into_iter()
+                        .fold(0.0, f64::max);
+                    worst_hold = worst_hold.max(need / c.holding());
+                }
+                worst_f = worst_f.max((f - p.required.force).norm());
+                worst_m = worst_m.max((m - p.required.moment).norm());
+            }
+        }
+        eprintln!("3-D balance {worst_f:e} N, {worst_m:e} N m; planar {worst_plane:e}; holding used {worst_hold}");
+        assert_eq!(solves, 3 * n);
+        assert!(
+            worst_f < 1e-9 && worst_m < 1e-9,
+            "balance residual {worst_f:e} N, {worst_m:e} N m"
+        );
+        assert!(
+            worst_plane < 1e-9,
+            "in-plane part vs the planar forces: {worst_plane:e}"
+        );
+        assert!(
+            worst_hold <= 1.0 + 1e-9,
+            "a foot needs {worst_hold} of its holding force"
+        );
+        assert!(
+            worst_hold > 0.1,
+            "the limits are not exercised: {worst_hold}"
+        );
+    }
+
     #[test]
     fn the_tick_with_its_contact_solves_allocates_nothing() {
         let cfg = tripod_config::parse(
