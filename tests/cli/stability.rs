@@ -699,3 +699,67 @@ fn min_torque_objective_on_a_turning_trunk() {
     assert!(support > 1000, "{support} support samples");
     assert!(gap < 1e-9, "|tangential - planar| up to {gap} N");
 }
+
+/// With a load transfer (`gait.transfer_time = 0.2`) each stage opens with
+/// three feet on the wall, which carry the moment about any line by their
+/// normal forces (point feet holding 50 N each): the robot holds until the
+/// leaving foot lifts at 0.2 s into the stage, and tips there, not at the
+/// stage's start: the instant is the gait's, not the first sample's.
+#[test]
+fn point_feet_with_a_load_transfer_tip_when_the_third_foot_lifts() {
+    let dir = tempdir("stab-point-transfer");
+    let p = variant(
+        &dir,
+        "point.toml",
+        "model = \"point\"\nholding_force = 50.0\nmu = 0.5",
+        "gravity = [0.0, -9.81, 0.0]",
+    );
+    let text = std::fs::read_to_string(&p).unwrap();
+    assert_eq!(text.matches("[gait]\n").count(), 1);
+    std::fs::write(
+        &p,
+        text.replacen("[gait]\n", "[gait]\ntransfer_time = 0.2\n", 1),
+    )
+    .unwrap();
+    let o = tripod(&dir, &["check", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains(
+            "t = 0.200 s, stage 1: falls by tip about the support line (feet on the surface: 2 3)"
+        ),
+        "{err}"
+    );
+    let o = tripod(
+        &dir,
+        &[
+            "check",
+            p.to_str().unwrap(),
+            "--allow-falls",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = &json(&o)["stability"];
+    for (k, t) in [(0, "t = 0.200 s"), (1, "t = 2.200 s"), (2, "t = 4.200 s")] {
+        let fall = s["stages"][k]["fall"].as_str().unwrap();
+        assert!(
+            fall.contains(t) && fall.contains("tip"),
+            "stage {}: {fall}",
+            k + 1
+        );
+    }
+    // The three-foot samples of the transfers (0, 0.01, ..., 0.19 s of each
+    // stage, 60 of 601 at check's 100 Hz) hold.
+    let (samples, falling) = (
+        s["samples"].as_u64().unwrap(),
+        s["falling_samples"].as_u64().unwrap(),
+    );
+    assert_eq!(
+        samples - falling,
+        60,
+        "{samples} samples, {falling} falling"
+    );
+}

@@ -413,7 +413,9 @@ mod tests {
                 worst_m = worst_m.max((m - p.required.moment).norm());
             }
         }
-        eprintln!("3-D balance {worst_f:e} N, {worst_m:e} N m; planar {worst_plane:e}; holding used {worst_hold}");
+        eprintln!(
+            "3-D balance {worst_f:e} N, {worst_m:e} N m; planar {worst_plane:e}; holding used {worst_hold}"
+        );
         assert_eq!(solves, 3 * n);
         assert!(
             worst_f < 1e-9 && worst_m < 1e-9,
