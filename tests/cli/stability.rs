@@ -763,3 +763,61 @@ fn point_feet_with_a_load_transfer_tip_when_the_third_foot_lifts() {
         "{samples} samples, {falling} falling"
     );
 }
+
+/// `tripod report`'s smallest holding force of each foot alone (the others
+/// keeping their 20 N): `check` holds with 0.1 % more on that foot and
+/// falls with 1 % less (a foot that needs none holds with a micronewton);
+/// and no foot alone needs more than the all-feet-scaled figure.
+#[test]
+fn each_foot_alone_holds_with_its_smallest_holding_force() {
+    let dir = tempdir("stab-alone");
+    let base = std::fs::read_to_string(cups_config()).unwrap();
+    let o = tripod(
+        &dir,
+        &[
+            "report",
+            cups_config().to_str().unwrap(),
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = &json(&o)["stability"];
+    let with = |i: usize, f: f64| {
+        let mut parts: Vec<&str> = base.split("holding_force = 20.0").collect();
+        assert_eq!(parts.len(), 4);
+        let mut text = String::new();
+        for (k, part) in parts.drain(..).enumerate() {
+            text.push_str(part);
+            if k < 3 {
+                let v = if k == i {
+                    format!("{f:e}")
+                } else {
+                    "20.0".into()
+                };
+                text.push_str(&format!("holding_force = {v}"));
+            }
+        }
+        let p = dir.join(format!("alone-{i}-{f:e}.toml"));
+        std::fs::write(&p, text).unwrap();
+        tripod(&dir, &["check", p.to_str().unwrap()]).status.code()
+    };
+    let mut positive = 0;
+    for i in 0..3 {
+        let a = s["smallest_holding_alone_n"][i].as_f64().unwrap();
+        let u = s["smallest_holding_n"][i].as_f64().unwrap();
+        assert!(
+            a <= u + 1e-9,
+            "foot {}: alone {a} N, all scaled {u} N",
+            i + 1
+        );
+        if a > 0.0 {
+            positive += 1;
+            assert_eq!(with(i, a * 1.001), Some(0), "foot {} at {a} N", i + 1);
+            assert_eq!(with(i, a * 0.99), Some(4), "foot {} below {a} N", i + 1);
+        } else {
+            assert_eq!(with(i, 1e-6), Some(0), "foot {} at 1e-6 N", i + 1);
+        }
+    }
+    assert!(positive >= 2, "{s}");
+}

@@ -34,7 +34,7 @@ pub(crate) fn run(args: ReportArgs) -> Result<String, AppError> {
         allow_falls: args.allow_falls,
     };
     let summary = simulate(&cfg, &opts)?;
-    let stability = super::stability::analyse(&cfg, args.allow_falls)?;
+    let stability = super::stability::analyse_with(&cfg, args.allow_falls, true)?;
     // The motor margins of one cycle at the run's rate, when the config
     // has `[motors]`; a motor that cannot follow is reported, not an error
     // (`tripod check` is the gate).

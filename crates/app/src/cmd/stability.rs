@@ -69,6 +69,13 @@ pub struct StabilityJson {
     /// on the wall at `S`, all holding forces scaled alike; `null` for a
     /// foot with no holding limit, or when no scaling holds.
     pub smallest_holding_n: [Option<f64>; 3],
+    /// `tripod report` only (else `null`s): the smallest holding force of
+    /// each foot alone (N) that keeps the whole cycle on the wall at `S`,
+    /// the other feet keeping their configured holding forces (by
+    /// bisection, to 1e-4 of the configured value, on whether every sample
+    /// has an admissible wrench); `null` for a foot with no holding limit,
+    /// or when the cycle falls as configured.
+    pub smallest_holding_alone_n: [Option<f64>; 3],
     /// The smallest safety factor over the cycle and when.
     pub min_safety_factor: Option<f64>,
     /// When, s.
@@ -152,6 +159,16 @@ pub(crate) fn analyse(
     cfg: &RobotConfig,
     allow_falls: bool,
 ) -> Result<Option<StabilityJson>, AppError> {
+    analyse_with(cfg, allow_falls, false)
+}
+
+/// [`analyse`], and with `alone` each foot's smallest holding force alone
+/// ([`StabilityJson::smallest_holding_alone_n`], what `tripod report` adds).
+pub(crate) fn analyse_with(
+    cfg: &RobotConfig,
+    allow_falls: bool,
+    alone: bool,
+) -> Result<Option<StabilityJson>, AppError> {
     let Some(st) = cfg.stability else {
         return Ok(None);
     };
@@ -179,11 +196,15 @@ pub(crate) fn analyse(
     let mut max_line: Option<(f64, f64)> = None;
     let mut no_scaling_holds = false;
     let mut solver = Solver::new();
+    let mut problems = Vec::with_capacity(if alone { n } else { 0 });
     for k in 0..n {
         let t = ctrl.tick_time(k, RATE_HZ);
         tick(&ctrl, &mut data, t, &mut out).map_err(sim)?;
         let stage = out.gait.stage.min(2);
         let p = problem(&st, mass, &out);
+        if alone {
+            problems.push((t, p));
+        }
         let sg = &mut stages[stage];
         if sg.feet_in_contact.is_empty() {
             sg.feet_in_contact = (0..3)
@@ -240,6 +261,16 @@ pub(crate) fn analyse(
             None => Some(0.0),
         }
     });
+    let smallest_alone = if alone && falling == 0 {
+        let mut v = [None; 3];
+        for (i, slot) in v.iter_mut().enumerate() {
+            *slot = smallest_alone(&problems, i, st.contacts[i].holding())
+                .map_err(|(t, e)| fall_err(cfg, format!("t = {t:.3} s: contact solver: {e}")))?;
+        }
+        v
+    } else {
+        [None; 3]
+    };
     Ok(Some(StabilityJson {
         rate_hz: RATE_HZ,
         samples: n,
@@ -249,11 +280,58 @@ pub(crate) fn analyse(
         stages,
         falling_samples: falling,
         smallest_holding_n: smallest,
+        smallest_holding_alone_n: smallest_alone,
         min_safety_factor: min_s.map(|x| x.0),
         min_safety_factor_time_s: min_s.map(|x| x.1),
         max_line_moment_n_m: max_line.map(|x| x.0),
         max_line_moment_time_s: max_line.map(|x| x.1),
     }))
+}
+
+/// The smallest holding force of foot `i` alone (the others as in the
+/// problems) with which every problem has an admissible wrench, by
+/// bisection between 0 and `configured` (which holds) to 1e-4 of
+/// `configured`: feasibility grows with the holding force (the foot's
+/// limits only widen), so the bracket's upper end is the answer. `None`
+/// for a foot without a holding limit or never on the surface.
+fn smallest_alone(
+    problems: &[(f64, ContactProblem)],
+    i: usize,
+    configured: f64,
+) -> Result<Option<f64>, (f64, CErr)> {
+    if !configured.is_finite() || !problems.iter().any(|(_, p)| p.feet[i].in_contact) {
+        return Ok(None);
+    }
+    let mut solver = Solver::new();
+    let mut holds = |f: f64| -> Result<bool, (f64, CErr)> {
+        solver.reset();
+        for (t, p) in problems {
+            if !p.feet[i].in_contact {
+                continue;
+            }
+            let mut q = *p;
+            q.feet[i].contact = p.feet[i].contact.with_holding(f).map_err(|e| (*t, e))?;
+            match solver.solve(&q, Objective::MinNorm) {
+                Ok(_) => {}
+                Err(CErr::Falls(_)) => return Ok(false),
+                Err(e) => return Err((*t, e)),
+            }
+        }
+        Ok(true)
+    };
+    if holds(0.0)? {
+        return Ok(Some(0.0));
+    }
+    let (mut lo, mut hi) = (0.0, configured);
+    while hi - lo > 1e-4 * configured {
+        let mid = 0.5 * (lo + hi);
+        if holds(mid)? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(Some(hi))
 }
 
 fn n(x: Option<f64>, unit: &str) -> String {
@@ -324,6 +402,15 @@ pub(crate) fn render_report(s: &StabilityJson) -> String {
         n(s.smallest_holding_n[1], "N"),
         n(s.smallest_holding_n[2], "N")
     );
+    if s.smallest_holding_alone_n.iter().any(Option::is_some) {
+        let _ = writeln!(
+            o,
+            "  smallest holding force of each foot alone, the others as configured: foot 1 {}, foot 2 {}, foot 3 {}",
+            n(s.smallest_holding_alone_n[0], "N"),
+            n(s.smallest_holding_alone_n[1], "N"),
+            n(s.smallest_holding_alone_n[2], "N")
+        );
+    }
     o
 }
 
