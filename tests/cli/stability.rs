@@ -821,3 +821,30 @@ fn each_foot_alone_holds_with_its_smallest_holding_force() {
     }
     assert!(positive >= 2, "{s}");
 }
+
+/// The stability picture of an `--allow-falls` run shades the falling
+/// samples and says so in its legend; a run that holds has no such key.
+#[test]
+fn the_stability_picture_marks_the_falls() {
+    let dir = tempdir("stab-picture-falls");
+    let p = variant(
+        &dir,
+        "point.toml",
+        "model = \"point\"\nholding_force = 50.0\nmu = 0.5",
+        "gravity = [0.0, -9.81, 0.0]",
+    );
+    for (cfg, out, falls) in [(p.clone(), "point", true), (cups_config(), "cups", false)] {
+        let mut args = vec!["simulate", cfg.to_str().unwrap(), "--rate", "20", "-o", out];
+        if falls {
+            args.push("--allow-falls");
+        }
+        let o = tripod(&dir, &args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let svg = std::fs::read_to_string(dir.join(out).join("stability.svg")).unwrap();
+        assert_eq!(
+            svg.contains("the robot falls (no admissible wrench)"),
+            falls,
+            "{out}"
+        );
+    }
+}

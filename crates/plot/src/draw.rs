@@ -129,6 +129,8 @@ pub(crate) const LEG_COLOURS: [RGBColor; 3] = [
 ];
 pub(crate) const JOINT_COLOURS: [RGBColor; 2] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40)];
 pub(crate) const SWING_FILL: RGBColor = RGBColor(255, 236, 190);
+/// The samples where the robot falls (stability picture).
+pub(crate) const FALL_FILL: RGBColor = RGBColor(245, 190, 190);
 pub(crate) const GRID_LIGHT: RGBColor = RGBColor(242, 242, 242);
 pub(crate) const GRID_BOLD: RGBColor = RGBColor(215, 215, 215);
 pub(crate) const GREY: RGBColor = RGBColor(150, 150, 150);
@@ -254,8 +256,12 @@ pub(crate) fn padded_range<'a>(values: impl IntoIterator<Item = &'a f64>) -> (f6
     let span = hi - lo;
     let pad = if span > 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
         0.06 * span
+    } else if hi.abs().max(lo.abs()) > 0.0 {
+        0.5 * hi.abs().max(lo.abs())
     } else {
-        0.5 * hi.abs().max(1e-9)
+        // All zero (a quantity without data, drawn as its zero line):
+        // unit ticks rather than a range of 1e-9.
+        1.0
     };
     (lo - pad, hi + pad)
 }
@@ -329,6 +335,9 @@ pub(crate) struct TimePanel<'a> {
     pub y_desc: String,
     pub lines: Vec<(Vec<(f64, f64)>, ShapeStyle)>,
     pub shade: &'a [(f64, f64)],
+    /// Intervals where the robot falls (the stability picture of an
+    /// `--allow-falls` run), shaded over the swing shading.
+    pub falls: &'a [(f64, f64)],
     pub marks: &'a [f64],
     pub t: (f64, f64),
 }
@@ -355,6 +364,11 @@ pub(crate) fn time_panel<DB: DrawingBackend>(
         p.shade
             .iter()
             .map(|&(a, b)| Rectangle::new([(a, lo), (b, hi)], SWING_FILL.filled())),
+    ))?;
+    e(chart.draw_series(
+        p.falls
+            .iter()
+            .map(|&(a, b)| Rectangle::new([(a, lo), (b, hi)], FALL_FILL.filled())),
     ))?;
     e(chart
         .configure_mesh()

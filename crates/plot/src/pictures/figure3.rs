@@ -50,6 +50,7 @@ impl Picture for Figure3<'_> {
                     y_desc: format!("torque ({})", self.unit.0),
                     lines,
                     shade: &self.shade[l],
+                    falls: &[],
                     marks: &self.marks,
                     t: span,
                 },

@@ -125,6 +125,7 @@ impl Picture for GaitDiagram<'_> {
                 y_desc: "climbed (mm)".into(),
                 lines,
                 shade: &[],
+                falls: &[],
                 marks: &self.marks,
                 t: (t0, t1),
             },

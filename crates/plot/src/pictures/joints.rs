@@ -53,6 +53,7 @@ impl Picture for Joints<'_> {
                     y_desc: y_desc.into(),
                     lines,
                     shade: &self.shade[l],
+                    falls: &[],
                     marks: &self.marks,
                     t: span,
                 },

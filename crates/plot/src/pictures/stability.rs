@@ -14,7 +14,31 @@ struct Stability<'a> {
     made: &'a Made,
     holding: [f64; 3],
     shade: [Vec<(f64, f64)>; 3],
+    falls: Vec<(f64, f64)>,
     marks: Vec<f64>,
+}
+
+/// The stretches of samples where the robot falls, each widened by half a
+/// sample step either side so that a single sample shows.
+fn fall_intervals(run: &Run) -> Vec<(f64, f64)> {
+    let t = run.times();
+    let half = if t.len() > 1 {
+        0.5 * (t[1] - t[0])
+    } else {
+        0.0
+    };
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut last_fell = false;
+    for s in &run.samples {
+        let falls = s.stability.as_ref().is_some_and(|st| st.falls);
+        match (falls, last_fell, out.last_mut()) {
+            (true, true, Some(iv)) => iv.1 = s.t + half,
+            (true, _, _) => out.push((s.t - half, s.t + half)),
+            _ => {}
+        }
+        last_fell = falls;
+    }
+    out
 }
 
 type Of = fn(&LegStability) -> Option<f64>;
@@ -115,23 +139,28 @@ impl Picture for Stability<'_> {
                     y_desc: y_desc.into(),
                     lines,
                     shade: &self.shade[l],
+                    falls: &self.falls,
                     marks: &self.marks,
                     t: span,
                 },
             )?);
         }
-        legend(
-            &leg,
-            &[
-                (
-                    Key::Line(NEED, 3),
-                    "needed (holding force at S) / margin".into(),
-                ),
-                (Key::Line(PULL, 3), "pull on the foot, -f_z".into()),
-                (Key::Line(HAVE, 3), "holding force it has".into()),
-                (Key::Fill(SWING_FILL), "the leg swings".into()),
-            ],
-        )?;
+        let mut keys = vec![
+            (
+                Key::Line(NEED, 3),
+                "needed (holding force at S) / margin".to_string(),
+            ),
+            (Key::Line(PULL, 3), "pull on the foot, -f_z".into()),
+            (Key::Line(HAVE, 3), "holding force it has".into()),
+            (Key::Fill(SWING_FILL), "the leg swings".into()),
+        ];
+        if !self.falls.is_empty() {
+            keys.push((
+                Key::Fill(FALL_FILL),
+                "the robot falls (no admissible wrench)".into(),
+            ));
+        }
+        legend(&leg, &keys)?;
         Ok(maps)
     }
 }
@@ -156,6 +185,7 @@ pub(crate) fn stability(
             made,
             holding: std::array::from_fn(|i| st.contacts[i].holding()),
             shade: shades(run),
+            falls: fall_intervals(run),
             marks: run.stage_changes(),
         },
     )
