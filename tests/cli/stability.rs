@@ -848,3 +848,118 @@ fn the_stability_picture_marks_the_falls() {
         );
     }
 }
+
+/// `stability.jsonl`: one JSON object per sample with the CSV's stability
+/// columns, the same numbers to the bit; `legs` is `null` at a falling
+/// sample; a run that ends in a fall writes neither file.
+#[test]
+fn the_per_sample_json_is_the_csvs_stability_group() {
+    let dir = tempdir("stab-jsonl");
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            cups_config().to_str().unwrap(),
+            "--no-plots",
+            "--rate",
+            "20",
+            "-o",
+            "cups",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (h, rows) = super::read_csv(&dir.join("cups/simulation.csv"));
+    let text = std::fs::read_to_string(dir.join("cups/stability.jsonl")).unwrap();
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), rows.len());
+    let field = |r: &csv::StringRecord, name: &str| -> Option<f64> {
+        let v = &r[super::col(&h, name)];
+        (!v.is_empty()).then(|| v.parse().unwrap())
+    };
+    for (r, j) in rows.iter().zip(&lines) {
+        assert_eq!(j["t_s"].as_f64(), field(r, "t_s"));
+        assert_eq!(j["falls"].as_bool(), Some(false));
+        assert_eq!(j["safety_factor"].as_f64(), field(r, "safety_factor"));
+        assert_eq!(j["line_moment_Nm"].as_f64(), field(r, "line_moment_Nm"));
+        for l in 0..3 {
+            let leg = &j["legs"][l];
+            assert_eq!(leg["leg"], l + 1);
+            for name in [
+                "normal_N",
+                "tangential_N",
+                "tilt_Nm",
+                "twist_Nm",
+                "holding_N",
+                "slip_margin_N",
+                "tilt_margin_Nm",
+                "hip_axial_N",
+                "hip_bending_Nm",
+                "knee_axial_N",
+                "knee_bending_Nm",
+            ] {
+                assert_eq!(
+                    leg[name].as_f64(),
+                    field(r, &format!("leg{}_{name}", l + 1)),
+                    "{name}"
+                );
+            }
+            assert_eq!(
+                leg["support"].as_bool(),
+                Some(&r[super::col(&h, &format!("leg{}_phase", l + 1))] == "support")
+            );
+        }
+    }
+    // Point feet: a fall ends the run and writes neither file; with
+    // --allow-falls the falling samples have no legs.
+    let p = variant(
+        &dir,
+        "point.toml",
+        "model = \"point\"\nmu = 0.5",
+        "gravity = [0.0, -9.81, 0.0]",
+    );
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            p.to_str().unwrap(),
+            "--no-plots",
+            "--rate",
+            "20",
+            "-o",
+            "point",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(!dir.join("point/stability.jsonl").exists());
+    assert!(!dir.join("point/simulation.csv").exists());
+    let o = tripod(
+        &dir,
+        &[
+            "simulate",
+            p.to_str().unwrap(),
+            "--no-plots",
+            "--rate",
+            "20",
+            "-o",
+            "point",
+            "--allow-falls",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.join("point/stability.jsonl")).unwrap();
+    let mut falls = 0;
+    for l in text.lines() {
+        let j: serde_json::Value = serde_json::from_str(l).unwrap();
+        if j["falls"] == true {
+            falls += 1;
+            assert!(j["legs"].is_null(), "{l}");
+        }
+    }
+    assert_eq!(
+        falls, 121,
+        "every sample of the fixed-feet gait has two point feet"
+    );
+}

@@ -425,6 +425,54 @@ pub(crate) fn check_size(cfg: &RobotConfig, rate: Real, cycles: usize) -> Result
     })
 }
 
+/// The run folder's per-sample stability file (a config with contacts).
+pub const STABILITY_JSONL: &str = "stability.jsonl";
+
+/// One sample's stability outputs as one JSON object (a line of
+/// [`STABILITY_JSONL`]): the keys are the CSV's stability columns (a leg's
+/// without its `legL_` prefix, under `legs`), `null` where the CSV has an
+/// empty field; `legs` is `null` at a falling sample.
+fn stability_line(
+    t: Real,
+    stage: usize,
+    support: [bool; 3],
+    st: &tripod_record::StabilitySample,
+) -> serde_json::Value {
+    let legs = st.legs.map(|legs| {
+        serde_json::Value::Array(
+            legs.iter()
+                .enumerate()
+                .map(|(i, l)| {
+                    let f = &l.foot;
+                    serde_json::json!({
+                        "leg": i + 1,
+                        "support": support[i],
+                        "normal_N": f.normal,
+                        "tangential_N": f.tangential,
+                        "tilt_Nm": f.tilt,
+                        "twist_Nm": f.twist,
+                        "holding_N": f.required_holding,
+                        "slip_margin_N": f.slip_margin,
+                        "tilt_margin_Nm": f.tilt_margin,
+                        "hip_axial_N": l.bearing[0].axial,
+                        "hip_bending_Nm": l.bearing[0].bending,
+                        "knee_axial_N": l.bearing[1].axial,
+                        "knee_bending_Nm": l.bearing[1].bending,
+                    })
+                })
+                .collect(),
+        )
+    });
+    serde_json::json!({
+        "t_s": t,
+        "stage": stage,
+        "falls": st.falls,
+        "safety_factor": st.safety_factor,
+        "line_moment_Nm": st.line_moment,
+        "legs": legs,
+    })
+}
+
 /// Runs the simulation; with an output folder, streams `simulation.csv`
 /// into it and then writes the run's manifest `run.toml` beside it.
 ///
@@ -536,6 +584,18 @@ pub(crate) fn simulate_recorded(
         Some(f) => Some(tripod_record::CsvWriter::new(f.writer()).map_err(csv_err)?),
         None => None,
     };
+    // With contacts, the stability outputs of every sample as JSON Lines
+    // beside the CSV (docs/cli.md "stability.jsonl"), written and committed
+    // like the CSV.
+    let mut jsonl = match (&opts.out, &onwall) {
+        (Some(dir), Some(_)) => Some(AtomicFile::create(&dir.join(STABILITY_JSONL))?),
+        _ => None,
+    };
+    let jsonl_path = opts.out.as_ref().map(|d| d.join(STABILITY_JSONL));
+    let jsonl_err = |cause: std::io::Error| AppError::Output {
+        path: jsonl_path.clone().unwrap_or_default(),
+        cause,
+    };
     let keep = keep && n <= crate::pictures::MAX_PLOT_SAMPLES;
     let mut samples = Vec::with_capacity(if keep { n } else { 0 });
 
@@ -593,6 +653,12 @@ pub(crate) fn simulate_recorded(
             rs.solve_time_s += started.elapsed().as_secs_f64();
             stability = Some(st);
         }
+        if let (Some(f), Some(st)) = (jsonl.as_mut(), &stability) {
+            let support: [bool; 3] =
+                std::array::from_fn(|i| tick.gait.legs[i].phase == Phase::Support);
+            let line = stability_line(t, tick.gait.stage.min(2) + 1, support, st);
+            std::io::Write::write_fmt(f.writer(), format_args!("{line}\n")).map_err(jsonl_err)?;
+        }
         if csv.is_some() || keep {
             let mut sample = tripod_record::Sample::from_tick(&tick, slides);
             sample.stability = stability;
@@ -618,6 +684,9 @@ pub(crate) fn simulate_recorded(
     let slide_paper = paper.is_some().then_some(slide_paper);
     csv.map(|w| w.finish()).transpose().map_err(csv_err)?;
     if let Some(f) = file.take() {
+        f.commit()?;
+    }
+    if let Some(f) = jsonl.take() {
         f.commit()?;
     }
     let settings = settings(cfg, opts, n, text.unwrap_or_default());
