@@ -962,4 +962,13 @@ fn the_per_sample_json_is_the_csvs_stability_group() {
         falls, 121,
         "every sample of the fixed-feet gait has two point feet"
     );
+    // A later run without contacts into the same folder takes it away
+    // with the rest of the earlier run.
+    let o = tripod(
+        &dir,
+        &["simulate", "--no-plots", "--rate", "20", "-o", "point"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(dir.join("point/simulation.csv").exists());
+    assert!(!dir.join("point/stability.jsonl").exists());
 }

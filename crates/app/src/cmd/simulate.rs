@@ -31,11 +31,16 @@ pub struct SimulateArgs {
     pub allow_falls: bool,
 }
 
-/// The files of a run folder (`tripod simulate --out DIR`): the CSV, the
-/// manifest `run.toml`, the pictures and the report. A run replaces all of them as one unit; other
-/// files in the folder are left alone.
+/// The files of a run folder (`tripod simulate --out DIR`): the CSV (and
+/// with contacts `stability.jsonl`), the manifest `run.toml`, the pictures
+/// and the report. A run replaces all of them as one unit; other files in
+/// the folder are left alone.
 pub fn run_files() -> Vec<&'static str> {
-    let mut v = vec![tripod_record::CSV_FILE, tripod_record::MANIFEST_FILE];
+    let mut v = vec![
+        tripod_record::CSV_FILE,
+        crate::simulate::STABILITY_JSONL,
+        tripod_record::MANIFEST_FILE,
+    ];
     v.extend(tripod_plot::FILE_NAMES);
     v.extend(tripod_plot::MOTOR_FILE_NAMES);
     v.extend(tripod_plot::STABILITY_FILE_NAMES);
