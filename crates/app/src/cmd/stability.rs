@@ -422,6 +422,19 @@ mod tests {
     /// warm solves `tripod simulate` does at every sample (each objective's
     /// distribution and the safety factor) allocates nothing, over the
     /// whole cycle at 100 Hz (601 ticks, the phase changes included).
+    /// The cups config's stability section, its controller for one cycle
+    /// and the robot's mass.
+    fn cups() -> (Stability, Controller, f64) {
+        let cfg = tripod_config::parse(
+            "configs/hazra-hui-cups.toml",
+            include_str!("../../../../configs/hazra-hui-cups.toml"),
+        )
+        .unwrap();
+        let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
+        let mass = ctrl.dynamics().total_mass();
+        (cfg.stability.unwrap(), ctrl, mass)
+    }
+
     /// The paper's robot on 10 mm cups (the cups config), every 1 kHz
     /// sample of its cycle, each objective: the solved foot wrenches balance
     /// the robot in 3-D (the required wrench, six equations) to 1e-9 N and
@@ -433,14 +446,7 @@ mod tests {
     /// their moment about the wall normal).
     #[test]
     fn the_paper_cycle_balances_in_3d_at_every_sample() {
-        let cfg = tripod_config::parse(
-            "configs/hazra-hui-cups.toml",
-            include_str!("../../../../configs/hazra-hui-cups.toml"),
-        )
-        .unwrap();
-        let st = cfg.stability.unwrap();
-        let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
-        let mass = ctrl.dynamics().total_mass();
+        let (st, ctrl, mass) = cups();
         let mut data = TickData::new();
         let mut out = Tick::default();
         let mut solvers = [Solver::new(); 3];
@@ -524,14 +530,7 @@ mod tests {
 
     #[test]
     fn the_tick_with_its_contact_solves_allocates_nothing() {
-        let cfg = tripod_config::parse(
-            "configs/hazra-hui-cups.toml",
-            include_str!("../../../../configs/hazra-hui-cups.toml"),
-        )
-        .unwrap();
-        let st = cfg.stability.unwrap();
-        let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
-        let mass = ctrl.dynamics().total_mass();
+        let (st, ctrl, mass) = cups();
         let mut data = TickData::new();
         let mut out = Tick::default();
         let mut solvers = [Solver::new(); 3];
