@@ -14,5 +14,4 @@ pub mod optimize;
 pub mod plot;
 pub mod report;
 pub mod simulate;
-pub mod stability;
 pub mod sweep;

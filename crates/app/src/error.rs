@@ -1,7 +1,7 @@
 //! The app's errors and their exit codes.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
+use tripod_study::Kind;
 
 /// Exit codes (documented in docs/cli.md).
 pub mod exit {
@@ -29,75 +29,11 @@ pub enum AppError {
     /// Bad arguments (with clap's message, which includes the usage).
     #[error("{0}")]
     Usage(String),
-    /// A bad command-line value that clap cannot check.
-    #[error("{arg}: {message}")]
-    Argument {
-        /// The argument.
-        arg: &'static str,
-        /// What is wrong and the allowed range.
-        message: String,
-    },
-    /// A config error (names its file, line, key and range).
+    /// A config error, a run that fails, a robot that cannot do what was
+    /// asked (a foot out of reach, a fall, a motor that cannot follow), or
+    /// a run option out of range: the study layer's errors.
     #[error(transparent)]
-    Config(#[from] tripod_config::Error),
-    /// The planned gait is infeasible.
-    #[error("{config}: gait: {cause}")]
-    Gait {
-        /// The config's source.
-        config: String,
-        /// What failed, where and when.
-        cause: tripod_gait::Error,
-    },
-    /// The control tick failed (gait or dynamics, with the time).
-    #[error("{config}: {cause}")]
-    Sim {
-        /// The config's source.
-        config: String,
-        /// What failed.
-        cause: tripod_sim::Error,
-    },
-    /// The robot falls off the surface (issue 11), or the contact solver
-    /// failed: one line with the time, stage, feet, mode and values.
-    #[error("{config}: stability: {line}")]
-    Stability {
-        /// The config's source.
-        config: String,
-        /// What happened, when.
-        line: String,
-    },
-    /// A motor cannot follow the motion (one line: leg, joint, time and
-    /// numbers).
-    #[error("{config}: motor: {cause}")]
-    Motor {
-        /// The config's source.
-        config: String,
-        /// The first violation.
-        cause: tripod_motor::Violation,
-    },
-    /// A motor check got a value it cannot judge.
-    #[error("{config}: motor check: {cause}")]
-    MotorInput {
-        /// The config's source.
-        config: String,
-        /// What was wrong.
-        cause: tripod_motor::Error,
-    },
-    /// `tripod optimize` found no design that passes every check (exit 4).
-    #[error("{config}: optimize: {message}")]
-    NoFeasibleDesign {
-        /// The config's source.
-        config: String,
-        /// How many designs were tried, and why the least infeasible failed.
-        message: String,
-    },
-    /// A kinematic query failed.
-    #[error("{config}: {cause}")]
-    Kinematics {
-        /// The config's source.
-        config: String,
-        /// What failed.
-        cause: tripod_kinematics::Error,
-    },
+    Study(#[from] tripod_study::Error),
     /// The pictures could not be drawn or written (names the file).
     #[error("pictures: {cause}")]
     Plot {
@@ -106,43 +42,28 @@ pub enum AppError {
         #[source]
         cause: tripod_plot::Error,
     },
-    /// An output could not be written.
-    #[error("{}: cannot write: {cause}", path.display())]
-    Output {
-        /// The file or folder, as the user gave it.
-        path: PathBuf,
-        /// Why.
-        cause: std::io::Error,
-    },
-    /// Another tripod holds the lock of this run folder.
-    #[error("{}: another tripod command is writing this folder (its lock is held); try again when it has finished", path.display())]
-    Busy {
-        /// The run folder.
-        path: PathBuf,
-    },
-    /// A signal stopped the command; what it had started is removed.
-    #[error("interrupted by signal {signal}: stopped; nothing of this run was kept")]
-    Interrupted {
-        /// The signal's number (2: SIGINT, 15: SIGTERM).
-        signal: i32,
-    },
+    /// An output could not be written, another tripod holds the run
+    /// folder's lock, or a signal stopped the command.
+    #[error(transparent)]
+    Files(#[from] tripod_files::Error),
 }
 
 impl AppError {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> u8 {
         match self {
-            AppError::Usage(_) | AppError::Argument { .. } => exit::USAGE,
-            AppError::Config(_) => exit::CONFIG,
-            AppError::Gait { .. }
-            | AppError::Sim { .. }
-            | AppError::Stability { .. }
-            | AppError::Kinematics { .. }
-            | AppError::Motor { .. }
-            | AppError::NoFeasibleDesign { .. }
-            | AppError::MotorInput { .. } => exit::INFEASIBLE,
-            AppError::Output { .. } | AppError::Plot { .. } | AppError::Busy { .. } => exit::OUTPUT,
-            AppError::Interrupted { signal } => crate::output::signal_exit_code(*signal),
+            AppError::Usage(_) => exit::USAGE,
+            AppError::Study(e) => match e.kind() {
+                Kind::Usage => exit::USAGE,
+                Kind::Config => exit::CONFIG,
+                Kind::Output => exit::OUTPUT,
+                _ => exit::INFEASIBLE,
+            },
+            AppError::Plot { .. } => exit::OUTPUT,
+            AppError::Files(tripod_files::Error::Interrupted { signal }) => {
+                crate::output::signal_exit_code(*signal)
+            }
+            AppError::Files(_) => exit::OUTPUT,
         }
     }
 
@@ -177,5 +98,19 @@ impl AppError {
             _ => writeln!(err, "error: {}", crate::output::escape(&self.message())),
         };
         ExitCode::from(self.exit_code())
+    }
+}
+
+impl AppError {
+    /// An output error for `path` ([`tripod_files::output_error`]: an
+    /// interruption once a signal has arrived).
+    pub fn output(path: impl AsRef<std::path::Path>, cause: std::io::Error) -> Self {
+        AppError::Files(tripod_files::output_error(path.as_ref(), cause))
+    }
+}
+
+impl From<tripod_config::Error> for AppError {
+    fn from(e: tripod_config::Error) -> Self {
+        AppError::Study(e.into())
     }
 }

@@ -46,19 +46,14 @@
 
 mod cmd;
 mod error;
-mod motors;
-mod onwall;
-mod optimize;
 pub mod output;
 mod pictures;
-mod report;
-mod simulate;
-mod sweep;
+mod recorded;
 
 pub use cmd::check::CheckArgs;
 pub use cmd::common::{Format, Overrides, RunArgs};
 pub use cmd::export::Export;
-pub use cmd::fastest::{FastestArgs, FastestJson};
+pub use cmd::fastest::FastestArgs;
 pub use cmd::fk::{FkArgs, FkJson, FkLegJson};
 pub use cmd::ik::IkArgs;
 pub use cmd::init::InitArgs;
@@ -66,13 +61,12 @@ pub use cmd::optimize::{OptimizeArgs, OptimizeJson};
 pub use cmd::plot::PlotArgs;
 pub use cmd::report::ReportArgs;
 pub use cmd::simulate::{SimulateArgs, run_files};
-pub use cmd::stability::problem as contact_problem;
-pub use cmd::stability::solve_tick as contact_solve;
 pub use cmd::sweep::SweepArgs;
 pub use error::{AppError, exit};
-pub use simulate::{MAX_SAMPLES, SimOptions, Summary, columns, simulate};
-pub use sweep::{MAX_COMBINATIONS, MAX_SWEEP_SAMPLES};
 pub use tripod_export::{DEFAULT_EFFORT, DEFAULT_VELOCITY};
+pub use tripod_study::Fastest as FastestJson;
+pub use tripod_study::sweep::{MAX_COMBINATIONS, MAX_SWEEP_SAMPLES};
+pub use tripod_study::{MAX_SAMPLES, SimOptions, Summary, columns, contact_problem, contact_solve};
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;

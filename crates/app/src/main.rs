@@ -33,10 +33,10 @@ mod probe {
 
 fn main() -> ExitCode {
     if STDOUT_CLOSED.load(Ordering::SeqCst) {
-        return tripod::AppError::Output {
+        return tripod::AppError::Files(tripod_files::Error::Output {
             path: "<stdout>".into(),
             cause: std::io::Error::other("standard output is closed"),
-        }
+        })
         .report();
     }
     if let Err(e) = tripod::output::install_signal_handlers() {

@@ -138,7 +138,7 @@ pub fn plot_into(
     let run = Run::load(dir).map_err(record_err)?;
     let recorded = recorded_config(&run, &manifest)?;
     let mut given = match config {
-        Some(p) => crate::cmd::common::load(Some(p.to_path_buf()))?,
+        Some(p) => tripod_config::load_or_default(Some(p))?,
         None => recorded.clone(),
     };
     overrides.apply(&mut given);

@@ -182,6 +182,42 @@ pub fn escape_unsafe(message: &str) -> String {
     out
 }
 
+/// A number as text that reads back to the same `f64`: the shortest
+/// round-trip decimal, in exponent form below 1e-4 or from 1e15 on (so that
+/// 1e-300 is not 300 zeros). For values a user may paste back (a command's
+/// answer); [`number`] is the shorter form for messages.
+pub fn exact(x: f64) -> String {
+    if x == 0.0 {
+        "0".to_string()
+    } else if (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// Text for a terminal with every control character (newline, carriage
+/// return, ESC of ANSI colour sequences, C1 controls) and bidirectional
+/// override written as a visible escape (`\n`, `\r`, `\t`, `\u{1b}`): a
+/// file name or a config string echoed in a message stays on one line and
+/// cannot colour or rewrite the terminal. The one escaping rule for
+/// terminal text ([`escape_unsafe`] is the same rule, always owned); XML
+/// and HTML have [`markup`].
+pub fn terminal(s: &str) -> std::borrow::Cow<'_, str> {
+    if !s.chars().any(unsafe_char) {
+        return std::borrow::Cow::Borrowed(s);
+    }
+    std::borrow::Cow::Owned(escape_unsafe(s))
+}
+
+/// [`terminal`] for text of several lines: each line escaped, the newlines kept.
+pub fn terminal_lines(s: &str) -> String {
+    s.split('\n')
+        .map(|l| terminal(l).into_owned())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// Whether XML 1.0 allows `c` in a document at all (its `Char`
 /// production): tab, newline, carriage return, and U+0020 to U+10FFFF less
 /// the surrogates (which a Rust `char` never is), U+FFFE and U+FFFF.
@@ -221,6 +257,17 @@ pub fn markup(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn terminal_makes_controls_visible_and_leaves_the_rest() {
+        assert_eq!(terminal("plain é"), "plain é");
+        assert_eq!(terminal("a\nb\rc\td"), "a\\nb\\rc\\td");
+        assert_eq!(terminal("\u{1b}[31mred"), "\\u{1b}[31mred");
+        assert_eq!(terminal("\u{9b}x\u{202e}"), "\\u{9b}x\\u{202e}");
+        assert_eq!(terminal_lines("a\u{1b}\nb"), "a\\u{1b}\nb");
+        assert_eq!(exact(1e-300), "1e-300");
+        assert_eq!(exact(0.25), "0.25");
+    }
 
     #[test]
     fn markup_escapes_drops_forbidden_characters_and_blanks_controls() {

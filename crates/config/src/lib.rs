@@ -127,57 +127,6 @@ pub struct Stability {
     pub objective: tripod_contact::Objective,
 }
 
-impl Stability {
-    /// The contact problem of one instant (`docs/stability.md` section 10),
-    /// from plain inputs: the CG `cg` in `{W}` (`z = h`, m), the planar
-    /// required wrench of trunk and links (`force`, N, in the wall plane,
-    /// and `moment` about the CG, N m, about `+z`: the control tick's
-    /// `torques.required`), the robot's total mass (kg), each foot's
-    /// position on the surface (m) and whether it supports.
-    ///
-    /// The required wrench in space is that planar wrench placed at the CG
-    /// plus the out-of-plane weight `-M g_z` there: every body's centre of
-    /// mass is taken at the trunk's height (the planar model has no link
-    /// heights). Shared by `tripod check`, `report`, `simulate` and the
-    /// benches, so that all of them solve the same problem.
-    ///
-    /// # Example
-    /// ```
-    /// use tripod_config::{Vec3, parse};
-    /// let cfg = parse("cups.toml", include_str!("../../../configs/hazra-hui-cups.toml")).unwrap();
-    /// let st = cfg.stability.unwrap();
-    /// let w = 1.0;
-    /// let p = st.problem(Vec3::new(0.0, 0.0, 0.05), [0.0, w], 0.0, 0.1, [[-0.1, 0.0], [0.1, 0.0], [0.0, 0.2]], [true, true, false]);
-    /// // The weight's moment about the support line (the x axis) is -w h.
-    /// assert!((p.required.moment.x + w * 0.05).abs() < 1e-15);
-    /// ```
-    pub fn problem(
-        &self,
-        cg: Vec3,
-        force: [Real; 2],
-        moment: Real,
-        mass: Real,
-        feet: [[Real; 2]; 3],
-        support: [bool; 3],
-    ) -> tripod_contact::ContactProblem {
-        let f = Vec3::new(force[0], force[1], -mass * self.gravity.z);
-        let required = tripod_contact::Wrench3 {
-            force: f,
-            moment: cg.cross(&f) + Vec3::new(0.0, 0.0, moment),
-        };
-        let feet = std::array::from_fn(|i| tripod_contact::Foot {
-            position: tripod_contact::Vec2::new(feet[i][0], feet[i][1]),
-            contact: self.contacts[i],
-            in_contact: support[i],
-        });
-        tripod_contact::ContactProblem {
-            required,
-            feet,
-            safety_factor: self.safety_factor,
-        }
-    }
-}
-
 /// A motor with the name the config gives it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamedMotor {

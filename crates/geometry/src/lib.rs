@@ -37,6 +37,12 @@ pub mod names;
 pub use math::{Isometry3, Matrix2, Real, Translation3, UnitQuaternion, Vec2, Vec3, cross, perp};
 pub use names::{Named, UnknownName};
 
+/// The number of legs: the one place it is written. Arrays of per-leg data
+/// are `[T; LEGS]` and loops over the legs run `0..LEGS`, so that a four- or
+/// six-legged climber is a change here and in the data, not a hunt through
+/// the code (only three legs are modelled and tested today).
+pub const LEGS: usize = 3;
+
 use nalgebra::{Matrix6xX, Vector3};
 
 /// Errors of this crate.

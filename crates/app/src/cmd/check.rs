@@ -22,6 +22,12 @@ pub struct CheckArgs {
     /// instead of ending with exit 4.
     #[arg(long)]
     pub allow_falls: bool,
+    /// Sample rate of the checks, Hz (1 to 100000): the poses, the contact
+    /// analysis and the motors, all on the same samples as `tripod
+    /// simulate --rate` (at most 10^7 poses: a longer motion is checked at
+    /// a coarser rate).
+    #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
+    pub rate: f64,
 }
 
 /// `tripod check --format json` (schema `tripod.check.v1`, docs/cli.md).
@@ -54,10 +60,10 @@ pub struct CheckJson<'a> {
     pub profiles: ProfilesJson,
     /// The stability analysis (issue 11), only with contacts configured.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub stability: Option<super::stability::StabilityJson>,
+    pub stability: Option<tripod_study::StabilityJson>,
     /// The motor check (only when the config has `[motors]`).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub motors: Option<crate::motors::MotorsJson>,
+    pub motors: Option<tripod_study::motors::MotorsJson>,
     /// Warnings about the config's model (absent when there is none; also
     /// on stderr).
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -218,26 +224,25 @@ pub(crate) fn run(args: CheckArgs) -> Result<String, AppError> {
     let (q, b) = start_pose(cfg)?;
     // A [path] is checked over all the cycles it holds (docs/gait.md "Paths").
     let cycles = Gait::planned_cycles(&cfg.gait);
-    let gait = Gait::new(r, &cfg.gait, &cfg.start, cycles).map_err(|cause| AppError::Gait {
-        config: cfg.source.clone(),
-        cause,
+    let gait = Gait::new(r, &cfg.gait, &cfg.start, cycles).map_err(|cause| {
+        AppError::Study(tripod_study::Error::Gait {
+            config: cfg.source.clone(),
+            cause,
+        })
     })?;
-    // 1 kHz, unless that is more than MAX_SAMPLES poses: a check must end.
-    let dt = crate::simulate::check_step(gait.duration(), 1000.0);
-    let n = gait.check(dt).map_err(|cause| AppError::Gait {
-        config: cfg.source.clone(),
-        cause,
-    })?;
-    let stability = super::stability::analyse(cfg, args.allow_falls)?;
-    // The motors, when the config has them: every sample of one cycle at
-    // the gait check's rate against each joint's envelope and rated torque.
-    let motors = match &cfg.motors {
-        Some(m) => {
-            let rate = 1.0 / dt;
-            let report = crate::motors::require(cfg, crate::motors::check_motors(cfg, m, rate)?)?;
-            Some(crate::motors::json(&report, m, rate))
+    // Every pose at the check's rate (1 kHz, unless that is more than
+    // MAX_SAMPLES poses: a check must end), then one run at that rate with
+    // the contact analysis and the motors against each joint's envelope
+    // and rated torque.
+    let checked = tripod_study::check(cfg, args.rate, args.allow_falls, false)?;
+    let n = checked.poses;
+    let stability = checked.stability;
+    let motors = match (&cfg.motors, checked.motors) {
+        (Some(m), Some(report)) => {
+            let report = tripod_study::motors::require(cfg, report)?;
+            Some(tripod_study::motors::json(&report, m, checked.rate))
         }
-        None => None,
+        _ => None,
     };
     let links = [0, 1].map(|j| {
         let len = [l.l1, l.l2][j];
@@ -293,7 +298,7 @@ pub(crate) fn run(args: CheckArgs) -> Result<String, AppError> {
             singularity_margin_deg: r.workspace_rule().singularity_margin.to_degrees(),
         },
         gait_check: GaitCheckJson {
-            rate_hz: 1.0 / dt,
+            rate_hz: checked.rate,
             poses: n,
             feasible: true,
         },
@@ -328,7 +333,7 @@ pub(crate) fn run(args: CheckArgs) -> Result<String, AppError> {
         },
         stability,
         motors,
-        warnings: crate::simulate::warnings(cfg),
+        warnings: tripod_study::warnings(cfg),
     };
     for w in &report.warnings {
         eprintln!("warning: {}", crate::output::escape(w));
@@ -343,7 +348,7 @@ pub(crate) fn run(args: CheckArgs) -> Result<String, AppError> {
 fn render_check_with_stability(c: &CheckJson<'_>) -> String {
     let mut text = render_check(c);
     if let Some(s) = &c.stability {
-        text.push_str(&super::stability::render(s));
+        text.push_str(&tripod_study::render_stability(s));
     }
     text
 }
@@ -476,7 +481,7 @@ fn render_check(c: &CheckJson<'_>) -> String {
         );
     }
     if let Some(m) = &c.motors {
-        out.push_str(&crate::motors::render(m));
+        out.push_str(&tripod_study::motors::render(m));
     }
     out
 }

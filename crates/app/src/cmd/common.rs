@@ -83,10 +83,10 @@ pub(crate) fn leg_index(leg: usize) -> Result<usize, AppError> {
     if (1..=3).contains(&leg) {
         Ok(leg - 1)
     } else {
-        Err(AppError::Argument {
+        Err(AppError::Study(tripod_study::Error::Argument {
             arg: "--leg",
             message: format!("leg {leg} does not exist (allowed: 1, 2, 3)"),
-        })
+        }))
     }
 }
 
@@ -100,7 +100,7 @@ pub(crate) fn pair(
     match v {
         [a, b] if a.is_finite() && b.is_finite() => {
             if let Some(x) = [*a, *b].into_iter().find(|x| x.abs() > limit) {
-                return Err(AppError::Argument {
+                return Err(AppError::Study(tripod_study::Error::Argument {
                     arg,
                     message: format!(
                         "{} {unit} is out of range (allowed: -{} to {} {unit})",
@@ -108,22 +108,24 @@ pub(crate) fn pair(
                         crate::output::num(limit),
                         crate::output::num(limit)
                     ),
-                });
+                }));
             }
             Ok([*a, *b])
         }
-        _ => Err(AppError::Argument {
+        _ => Err(AppError::Study(tripod_study::Error::Argument {
             arg,
             message: format!("{v:?} is not two finite numbers"),
-        }),
+        })),
     }
 }
 
 /// The error of a kinematic query on `cfg`.
 pub(crate) fn kin_err(cfg: &RobotConfig) -> impl Fn(tripod_kinematics::Error) -> AppError + '_ {
-    move |cause| AppError::Kinematics {
-        config: cfg.source.clone(),
-        cause,
+    move |cause| {
+        AppError::Study(tripod_study::Error::Kinematics {
+            config: cfg.source.clone(),
+            cause,
+        })
     }
 }
 

@@ -107,7 +107,7 @@ pub(crate) fn run(what: Export) -> Result<String, AppError> {
             name,
             value,
             allowed,
-        } => AppError::Argument {
+        } => AppError::Study(tripod_study::Error::Argument {
             arg: match name {
                 "effort" => "--effort",
                 "velocity" => "--velocity",
@@ -119,19 +119,19 @@ pub(crate) fn run(what: Export) -> Result<String, AppError> {
                 "{} is out of range (allowed: {allowed})",
                 output::num(value)
             ),
-        },
-        tripod_export::Error::Sim(cause) => AppError::Sim {
+        }),
+        tripod_export::Error::Sim(cause) => AppError::Study(tripod_study::Error::Sim {
             config: source.clone(),
             cause,
-        },
-        tripod_export::Error::Gait(cause) => AppError::Gait {
+        }),
+        tripod_export::Error::Gait(cause) => AppError::Study(tripod_study::Error::Gait {
             config: source.clone(),
             cause,
-        },
-        e => AppError::Argument {
+        }),
+        e => AppError::Study(tripod_study::Error::Argument {
             arg: "--rate",
             message: e.to_string(),
-        },
+        }),
     })?;
     match out {
         Some(path) => output::write_atomic(&path, text.as_bytes())

@@ -3,10 +3,6 @@
 
 use super::common::Format;
 use crate::AppError;
-use crate::optimize::{
-    MAX_CHOICE_COMBINATIONS, Metrics, Objective, Row, Vary, check_keys, edit_reason, edits,
-    evaluate, option_text, render_rows, rows,
-};
 use crate::output::{RunFolder, escape, json, num};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fmt::Write as _;
@@ -16,6 +12,10 @@ use std::time::Instant;
 use tripod_config::edit::Document;
 use tripod_geometry::Real;
 use tripod_optimize::{Infeasible, Options, Point, Problem, minimize};
+use tripod_study::optimize::{
+    MAX_CHOICE_COMBINATIONS, Metrics, Objective, Row, Vary, check_keys, edit_reason, edits,
+    evaluate, option_text, render_rows, rows,
+};
 
 /// The arguments of `tripod optimize`.
 #[derive(Debug, clap::Args)]
@@ -136,8 +136,8 @@ pub const FILES: [&str; 7] = [
     "report.html",
 ];
 
-fn arg(arg: &'static str, message: String) -> AppError {
-    AppError::Argument { arg, message }
+fn arg(arg: &'static str, message: String) -> tripod_study::Error {
+    tripod_study::Error::Argument { arg, message }
 }
 
 /// Runs `tripod optimize`.
@@ -148,14 +148,16 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
     let section = base.optimize.clone().unwrap_or_default();
     // A word from the config's [optimize] fails as a config error naming
     // the file, line, column and key (exit 3); from a flag, as a usage error.
-    let in_config = |e: AppError, key: String, at: (usize, usize)| match e {
-        AppError::Argument { message, .. } => AppError::Config(tripod_config::Error::Parse {
-            file: base.source.clone(),
-            line: at.0,
-            column: at.1,
-            key,
-            message,
-        }),
+    let in_config = |e: tripod_study::Error, key: String, at: (usize, usize)| match e {
+        tripod_study::Error::Argument { message, .. } => {
+            tripod_study::Error::Config(tripod_config::Error::Parse {
+                file: base.source.clone(),
+                line: at.0,
+                column: at.1,
+                key,
+                message,
+            })
+        }
         e => e,
     };
     let objective = match (&args.objective, &section.objective) {
@@ -168,9 +170,9 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
                 "--objective",
                 format!(
                     "no objective: give --objective or `objective` in the config's [optimize] (allowed: {})",
-                    crate::optimize::OBJECTIVES.join(", ")
+                    tripod_study::optimize::OBJECTIVES.join(", ")
                 ),
-            ));
+            ).into());
         }
     };
     let (lo, hi) = tripod_config::bounds::OPTIMIZE_EVALUATIONS;
@@ -207,7 +209,7 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
         return Err(arg(
             "--vary",
             "nothing to vary: give --vary KEY=LO..HI or KEY=A,B,..., or `vary` in the config's [optimize]".into(),
-        ));
+        ).into());
     }
     if objective.needs_stability() && base.stability.is_none() {
         return Err(arg(
@@ -216,10 +218,10 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
                 "required-adhesion needs contacts, and {} has no [surface] or legs[i].contact (allowed here: peak-torque, peak-hip-torque, peak-knee-torque, rms-torque, energy-per-metre, cycle-time)",
                 escape(&base.source)
             ),
-        ));
+        ).into());
     }
     // An entry of the config's `vary` is named by its key and line there.
-    let vary_context = |k: usize, e: AppError| match section.vary.get(k) {
+    let vary_context = |k: usize, e: tripod_study::Error| match section.vary.get(k) {
         Some((_, at)) if args.vary.is_empty() => {
             in_config(e, format!("optimize.vary[{}]", k + 1), *at)
         }
@@ -262,7 +264,8 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
         return Err(match section.vary.first() {
             Some((_, at)) if args.vary.is_empty() => in_config(e, "optimize.vary".into(), *at),
             _ => e,
-        });
+        }
+        .into());
     }
     // Fail on an unusable output folder before the work.
     let folder = RunFolder::open(&args.out, &FILES)?;
@@ -303,18 +306,20 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
     });
     bar.finish_and_clear();
     if let Some(signal) = crate::output::signalled() {
-        return Err(AppError::Interrupted { signal });
+        return Err(AppError::Files(tripod_files::Error::Interrupted { signal }));
     }
-    let solution = solved.map_err(|e| AppError::NoFeasibleDesign {
-        config: base.source.clone(),
-        message: format!(
-            "within the bounds of {}: {e}",
-            if args.vary.is_empty() {
-                "optimize.vary"
-            } else {
-                "--vary"
-            }
-        ),
+    let solution = solved.map_err(|e| {
+        AppError::Study(tripod_study::Error::NoFeasibleDesign {
+            config: base.source.clone(),
+            message: format!(
+                "within the bounds of {}: {e}",
+                if args.vary.is_empty() {
+                    "optimize.vary"
+                } else {
+                    "--vary"
+                }
+            ),
+        })
     })?;
 
     // The optimised config: the original text edited, comments kept, its
@@ -342,12 +347,12 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
         }
     }
     let Some((mut x_after, mut text, mut cfg_after, mut after)) = found else {
-        return Err(AppError::Argument {
+        return Err(AppError::Study(tripod_study::Error::Argument {
             arg: "--vary",
             message: format!(
                 "the optimum fails a check when read back from its TOML (a bug): {last_reason}"
             ),
-        });
+        }));
     };
     // The optimised config is named by the file it is written to.
     cfg_after.source = args.out.join(FILES[0]).display().to_string();
@@ -460,14 +465,13 @@ fn base_choices(doc: &Document, vary: &[Vary]) -> Option<Vec<usize>> {
 fn run_of(cfg: &tripod_config::RobotConfig) -> Result<Option<tripod_record::Run>, AppError> {
     let rate = (20_000.0 / cfg.gait.cycle_time).clamp(1.0, 1000.0);
     let opts = crate::SimOptions {
-        out: None,
         rate,
         cycles: 1,
         // Only the picture: a returned design has passed the stability
         // check already, and the base config's figure must not fail.
         allow_falls: true,
     };
-    Ok(crate::simulate::simulate_recorded(cfg, &opts, true)?.1)
+    Ok(crate::recorded::simulate_into(cfg, &opts, None, true)?.1)
 }
 
 fn write_pictures(

@@ -3,7 +3,7 @@
 
 use super::common::{Format, RunArgs, load};
 use crate::output::json;
-use crate::{AppError, SimOptions, simulate};
+use crate::{AppError, SimOptions};
 use std::path::PathBuf;
 
 /// The arguments of `tripod report`.
@@ -28,38 +28,42 @@ pub(crate) fn run(args: ReportArgs) -> Result<String, AppError> {
     let mut cfg = load(args.config)?;
     args.run.overrides.apply(&mut cfg);
     let opts = SimOptions {
-        out: None,
         rate: args.run.rate,
         cycles: args.run.cycles,
         allow_falls: args.allow_falls,
     };
-    let summary = simulate(&cfg, &opts)?;
-    let stability = super::stability::analyse_with(&cfg, args.allow_falls, true)?;
-    // The motor margins of one cycle at the run's rate, when the config
-    // has `[motors]`; a motor that cannot follow is reported, not an error
-    // (`tripod check` is the gate).
-    let motors = match &cfg.motors {
-        Some(m) => {
-            let report = crate::motors::check_motors(&cfg, m, args.run.rate)?;
+    // One run: its statistics, its stage table and its motor margins; a
+    // motor that cannot follow is reported, not an error (`tripod check`
+    // is the gate).
+    let tripod_study::report::Reported {
+        summary,
+        stability,
+        motors,
+    } = tripod_study::report::report(&cfg, &opts)?;
+    let motors = match (&cfg.motors, motors) {
+        (Some(m), Some(report)) => {
             let violation = report.verdict().err().map(|v| v.to_string());
-            Some((crate::motors::json(&report, m, args.run.rate), violation))
+            Some((
+                tripod_study::motors::json(&report, m, args.run.rate),
+                violation,
+            ))
         }
-        None => None,
+        _ => None,
     };
     match args.format {
         Format::Text => {
-            let mut text = crate::report::render(&summary);
+            let mut text = tripod_study::report::render(&summary);
             if let Some(s) = &stability {
-                text.push_str(&super::stability::render_report(s));
+                text.push_str(&tripod_study::render_stability_report(s));
             }
             if let Some(s) = &summary.stability {
-                text.push_str(&crate::onwall::render(s));
+                text.push_str(&tripod_study::render_run_stability(s));
             }
             for w in &summary.warnings {
                 eprintln!("warning: {}", crate::output::escape(w));
             }
             if let Some((m, violation)) = &motors {
-                text.push_str(&crate::motors::render(m));
+                text.push_str(&tripod_study::motors::render(m));
                 if let Some(v) = violation {
                     text.push_str(&format!(
                         "  a motor cannot follow: {}\n",
@@ -71,15 +75,17 @@ pub(crate) fn run(args: ReportArgs) -> Result<String, AppError> {
         }
         Format::Json => {
             let to_value = |v: serde_json::Result<serde_json::Value>| {
-                v.map_err(|e| AppError::Argument {
-                    arg: "--format",
-                    message: e.to_string(),
+                v.map_err(|e| {
+                    AppError::Study(tripod_study::Error::Argument {
+                        arg: "--format",
+                        message: e.to_string(),
+                    })
                 })
             };
             let mut v = match motors {
-                None => to_value(serde_json::to_value(crate::report::json(&summary)))?,
+                None => to_value(serde_json::to_value(tripod_study::report::json(&summary)))?,
                 Some((m, violation)) => to_value(serde_json::to_value(ReportWithMotors {
-                    report: crate::report::json(&summary),
+                    report: tripod_study::report::json(&summary),
                     motors: m,
                     motor_violation: violation,
                 }))?,
@@ -111,6 +117,6 @@ pub(crate) fn run(args: ReportArgs) -> Result<String, AppError> {
 struct ReportWithMotors<R: serde::Serialize> {
     #[serde(flatten)]
     report: R,
-    motors: crate::motors::MotorsJson,
+    motors: tripod_study::motors::MotorsJson,
     motor_violation: Option<String>,
 }

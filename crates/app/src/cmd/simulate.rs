@@ -38,7 +38,7 @@ pub struct SimulateArgs {
 pub fn run_files() -> Vec<&'static str> {
     let mut v = vec![
         tripod_record::CSV_FILE,
-        crate::simulate::STABILITY_JSONL,
+        tripod_study::STABILITY_JSONL,
         tripod_record::MANIFEST_FILE,
     ];
     v.extend(tripod_plot::FILE_NAMES);
@@ -60,17 +60,17 @@ pub(crate) fn run(args: SimulateArgs) -> Result<String, AppError> {
     let mut cfg = load(config)?;
     run.overrides.apply(&mut cfg);
     // Bad flags and oversized runs fail before the folder is touched.
-    crate::simulate::check_options(run.rate, run.cycles)?;
-    crate::simulate::check_size(&cfg, run.rate, run.cycles)?;
+    tripod_study::check_options(run.rate, run.cycles)?;
+    tripod_study::check_size(&cfg, run.rate, run.cycles)?;
     let folder = RunFolder::open(&out, &run_files())?;
     let opts = SimOptions {
-        out: Some(folder.staging().to_path_buf()),
         rate: run.rate,
         cycles: run.cycles,
         allow_falls,
     };
     let (mut summary, pictures) = (|| {
-        let (summary, run) = crate::simulate::simulate_recorded(&cfg, &opts, !no_plots)?;
+        let (summary, run) =
+            crate::recorded::simulate_into(&cfg, &opts, Some(folder.staging()), !no_plots)?;
         let pictures = pictures::write_into(
             &cfg,
             &out,

@@ -1,5 +1,5 @@
-//! `tripod sweep`: a grid of config values, every combination simulated in
-//! parallel, one CSV row per combination.
+//! The sweep study (`tripod sweep`): a grid of config values, every
+//! combination simulated in parallel (rayon), one CSV row per combination.
 //!
 //! Each combination edits the config's TOML document at the swept keys
 //! (`tripod_config::edit`), so that every combination is validated exactly
@@ -7,17 +7,14 @@
 //! value out of range, a foot out of reach or an infeasible gait is a row
 //! with `feasible = false` and the reason, never a crash.
 
-use crate::output::num;
-use crate::simulate::{MAX_SAMPLES, check_options, count, simulate};
-use crate::{AppError, Overrides, SimOptions};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use crate::{Error, MAX_SAMPLES, RunStability, SimOptions, check_options, count};
 use rayon::prelude::*;
 use std::fmt::Write as _;
-use std::io::IsTerminal as _;
 use std::path::Path;
-use std::time::Instant;
+use tripod_config::RobotConfig;
 use tripod_config::edit::{Document, EditError, KeyPath};
-use tripod_geometry::Real;
+use tripod_config::fmt::exact as num;
+use tripod_geometry::{LEGS, Real};
 use tripod_sim::Stats;
 
 /// The most combinations one sweep takes.
@@ -39,8 +36,8 @@ struct Axis {
     values: Vec<Real>,
 }
 
-fn arg_err(message: String) -> AppError {
-    AppError::Argument { arg: SET, message }
+fn arg_err(message: String) -> Error {
+    Error::Argument { arg: SET, message }
 }
 
 fn number(text: &str, what: &str) -> Result<Real, String> {
@@ -58,7 +55,7 @@ fn tidy(x: Real) -> Real {
 }
 
 /// Parses `KEY=START:STOP:STEPS` or `KEY=V1,V2,...`.
-fn parse_axis(spec: &str) -> Result<Axis, AppError> {
+fn parse_axis(spec: &str) -> Result<Axis, Error> {
     let (key, values) = spec.split_once('=').ok_or_else(|| {
         arg_err(format!(
             "`{spec}` is not KEY=START:STOP:STEPS or KEY=V1,V2,..."
@@ -66,7 +63,7 @@ fn parse_axis(spec: &str) -> Result<Axis, AppError> {
     })?;
     let key = key.trim();
     let keys: Vec<String> = if key.contains("[*]") {
-        (1..=3)
+        (1..=LEGS)
             .map(|l| key.replacen("[*]", &format!("[{l}]"), 1))
             .collect()
     } else {
@@ -139,12 +136,12 @@ fn edit_reason(e: &EditError) -> String {
     }
 }
 
-fn sim_reason(e: &AppError) -> String {
+fn sim_reason(e: &Error) -> String {
     match e {
-        AppError::Gait { cause, .. } => format!("gait: {cause}"),
-        AppError::Sim { cause, .. } => format!("simulation: {cause}"),
-        AppError::Kinematics { cause, .. } => format!("kinematics: {cause}"),
-        AppError::Argument { arg, message } => format!("limit: {arg}: {message}"),
+        Error::Gait { cause, .. } => format!("gait: {cause}"),
+        Error::Sim { cause, .. } => format!("simulation: {cause}"),
+        Error::Kinematics { cause, .. } => format!("kinematics: {cause}"),
+        Error::Argument { arg, message } => format!("limit: {arg}: {message}"),
         e => e.message(),
     }
 }
@@ -159,19 +156,27 @@ fn indices(axes: &[Axis], mut c: usize) -> Vec<usize> {
     idx
 }
 
-struct Job<'a> {
-    base: &'a Document,
-    axes: &'a [Axis],
+/// A sweep: the base config's document, the swept keys and their values,
+/// the run options. Made by [`Grid::new`], which checks everything that
+/// can be checked before the work.
+#[derive(Debug)]
+pub struct Grid {
+    base: Document,
+    axes: Vec<Axis>,
     rate: Real,
     cycles: usize,
-    overrides: &'a Overrides,
+    combos: usize,
 }
 
-impl Job<'_> {
+/// A change the caller makes to every combination's config (the command
+/// line's mode, model and reaction rule), after the swept keys.
+pub type Overrides<'a> = &'a (dyn Fn(&mut RobotConfig) + Sync);
+
+impl Grid {
     fn values(&self, c: usize) -> Vec<Real> {
-        indices(self.axes, c)
+        indices(&self.axes, c)
             .iter()
-            .zip(self.axes)
+            .zip(&self.axes)
             .map(|(&i, a)| a.values[i])
             .collect()
     }
@@ -183,31 +188,36 @@ impl Job<'_> {
             .zip(values.iter().copied())
             .flat_map(|(a, v)| a.paths.iter().map(move |p| (p, v)))
             .collect();
-        let mut cfg = self
+        let cfg = self
             .base
             .with_numbers(&edits)
             .map_err(|e| edit_reason(&e))?;
-        self.overrides.apply(&mut cfg);
         Ok(cfg)
     }
 
-    fn evaluate(&self, c: usize) -> Result<Outcome, String> {
-        let cfg = self.config(&self.values(c))?;
-        let opts = SimOptions {
-            out: None,
-            rate: self.rate,
-            cycles: self.cycles,
-            // A fall is a result of the combination, not an error.
-            allow_falls: true,
-        };
-        simulate(&cfg, &opts)
-            .map(|s| (s.stats, s.stability))
-            .map_err(|e| sim_reason(&e))
+    fn evaluate(&self, c: usize, overrides: Overrides<'_>) -> Result<Outcome, String> {
+        let mut cfg = self.config(&self.values(c))?;
+        overrides(&mut cfg);
+        run(&cfg, self.rate, self.cycles)
     }
 }
 
+/// One combination's run: its statistics and stability (a fall is a result
+/// of the combination, not an error).
+fn run(cfg: &RobotConfig, rate: Real, cycles: usize) -> Result<Outcome, String> {
+    let opts = SimOptions {
+        rate,
+        cycles,
+        allow_falls: true,
+    };
+    crate::plan(cfg, &opts)
+        .and_then(|study| crate::simulate(&study, &opts, crate::Sinks::default()))
+        .map(|(s, _)| (s.stats, s.stability))
+        .map_err(|e| sim_reason(&e))
+}
+
 /// A feasible combination's statistics and, with contacts, its stability.
-type Outcome = (Stats, Option<crate::onwall::RunStability>);
+pub type Outcome = (Stats, Option<RunStability>);
 
 /// The stability columns of the table, after the others, when the base
 /// config has contacts (issue 11).
@@ -216,7 +226,7 @@ fn stability_header() -> Vec<String> {
         "min_safety_factor".to_string(),
         "falling_samples".to_string(),
     ];
-    for l in 1..=3 {
+    for l in 1..=LEGS {
         h.push(format!("leg{l}_smallest_holding_N"));
     }
     h
@@ -233,7 +243,7 @@ fn stability_cells(outcome: &Result<Outcome, String>) -> Vec<String> {
             r.extend(st.smallest_holding_n.iter().map(|v| opt(*v)));
             r
         }
-        _ => vec![String::new(); 5],
+        _ => vec![String::new(); 2 + LEGS],
     }
 }
 
@@ -244,7 +254,7 @@ fn header(axes: &[Axis]) -> Vec<String> {
     h.push("reason".into());
     h.push("tau1_peak_max_Nm".into());
     h.push("tau2_peak_max_Nm".into());
-    for l in 1..=3 {
+    for l in 1..=LEGS {
         for j in 1..=2 {
             h.push(format!("leg{l}_tau{j}_peak_Nm"));
             h.push(format!("leg{l}_tau{j}_rms_Nm"));
@@ -257,7 +267,7 @@ fn header(axes: &[Axis]) -> Vec<String> {
 
 /// The largest peak |total torque| of joint `j` over the three legs, N m.
 fn worst(stats: &Stats, j: usize) -> Real {
-    (0..3)
+    (0..LEGS)
         .map(|l| stats.joints[l][j].total.peak())
         .fold(0.0, Real::max)
 }
@@ -270,7 +280,7 @@ fn row(values: &[Real], outcome: &Result<Stats, String>) -> Vec<String> {
             r.push(String::new());
             r.push(format!("{:.9e}", worst(st, 0)));
             r.push(format!("{:.9e}", worst(st, 1)));
-            for l in 0..3 {
+            for l in 0..LEGS {
                 for j in 0..2 {
                     let s = &st.joints[l][j];
                     for v in [s.total.peak(), s.total.rms(), s.peak_speed, s.peak_power] {
@@ -282,196 +292,193 @@ fn row(values: &[Real], outcome: &Result<Stats, String>) -> Vec<String> {
         Err(reason) => {
             r.push("false".into());
             r.push(reason.clone());
-            r.extend(std::iter::repeat_n(String::new(), 2 + 3 * 2 * 4));
+            r.extend(std::iter::repeat_n(String::new(), 2 + LEGS * 2 * 4));
         }
     }
     r
 }
 
-/// `tripod sweep`.
-pub(crate) fn sweep(
-    config: Option<&Path>,
-    specs: &[String],
-    out: &Path,
-    rate: Real,
-    cycles: usize,
-    overrides: &Overrides,
-    stdout: &mut dyn std::io::Write,
-) -> Result<String, AppError> {
-    let started = Instant::now();
-    check_options(rate, cycles)?;
-    // The base config must be valid on its own (exit 3 otherwise).
-    let base = Document::load_or_default(config)?;
-    let base_cfg = base.config();
+impl Grid {
+    /// The sweep of `config` (the paper's robot when `None`) over `specs`
+    /// (`KEY=START:STOP:STEPS` or `KEY=V1,V2,...`, `legs[*].KEY` for every
+    /// leg), each combination run at `rate` Hz over `cycles` cycles.
+    ///
+    /// # Errors
+    /// A bad option, a base config that is not valid on its own, a bad
+    /// spec, a key set twice or unknown, too many combinations or samples.
+    pub fn new(
+        config: Option<&Path>,
+        specs: &[String],
+        rate: Real,
+        cycles: usize,
+    ) -> Result<Self, Error> {
+        check_options(rate, cycles)?;
+        // The base config must be valid on its own (exit 3 otherwise).
+        let base = Document::load_or_default(config)?;
+        let base_cfg = base.config();
 
-    let axes = specs
-        .iter()
-        .map(|s| parse_axis(s))
-        .collect::<Result<Vec<_>, _>>()?;
-    for (k, a) in axes.iter().enumerate() {
-        if axes[..k]
+        let axes = specs
             .iter()
-            .any(|b| b.paths.iter().any(|p| a.paths.contains(p)))
-        {
-            return Err(arg_err(format!("`{}` is set twice", a.key)));
+            .map(|s| parse_axis(s))
+            .collect::<Result<Vec<_>, _>>()?;
+        for (k, a) in axes.iter().enumerate() {
+            if axes[..k]
+                .iter()
+                .any(|b| b.paths.iter().any(|p| a.paths.contains(p)))
+            {
+                return Err(arg_err(format!("`{}` is set twice", a.key)));
+            }
         }
-    }
-    let combos = axes
-        .iter()
-        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()).filter(|&n| n <= MAX_COMBINATIONS))
-        .ok_or_else(|| {
-            let sizes: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
-            arg_err(format!(
-                "the grid of {} values is more than {MAX_COMBINATIONS} combinations (allowed: up to {MAX_COMBINATIONS})",
-                sizes.join(" x ")
-            ))
-        })?;
+        let combos = axes
+            .iter()
+            .try_fold(1usize, |n, a| n.checked_mul(a.values.len()).filter(|&n| n <= MAX_COMBINATIONS))
+            .ok_or_else(|| {
+                let sizes: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+                arg_err(format!(
+                    "the grid of {} values is more than {MAX_COMBINATIONS} combinations (allowed: up to {MAX_COMBINATIONS})",
+                    sizes.join(" x ")
+                ))
+            })?;
 
-    // Each key must exist (or be an optional key of a table that does) and
-    // hold a number the config accepts: set alone to its first value, the
-    // document must still parse (a range error is fine: that is a row).
-    for a in &axes {
-        let first: Vec<(&KeyPath, Real)> = a.paths.iter().map(|p| (p, a.values[0])).collect();
-        match base.with_numbers(&first) {
-            Err(EditError::Key { message, .. }) => {
-                return Err(arg_err(format!("`{}`: {message}", a.key)));
+        // Each key must exist (or be an optional key of a table that does) and
+        // hold a number the config accepts: set alone to its first value, the
+        // document must still parse (a range error is fine: that is a row).
+        for a in &axes {
+            let first: Vec<(&KeyPath, Real)> = a.paths.iter().map(|p| (p, a.values[0])).collect();
+            match base.with_numbers(&first) {
+                Err(EditError::Key { message, .. }) => {
+                    return Err(arg_err(format!("`{}`: {message}", a.key)));
+                }
+                Err(EditError::Config(e @ tripod_config::Error::Parse { .. })) => {
+                    return Err(arg_err(format!(
+                        "`{}`: the config does not take it: {}",
+                        a.key,
+                        e.reason()
+                    )));
+                }
+                _ => {}
             }
-            Err(EditError::Config(e @ tripod_config::Error::Parse { .. })) => {
-                return Err(arg_err(format!(
-                    "`{}`: the config does not take it: {}",
-                    a.key,
-                    e.reason()
-                )));
-            }
-            _ => {}
         }
-    }
 
-    // The work: every combination's samples, before running any.
-    let cycle_key = KeyPath::parse("gait.cycle_time").ok();
-    let cycle_axis = axes
-        .iter()
-        .position(|a| cycle_key.as_ref().is_some_and(|k| a.paths.contains(k)));
-    let samples: Real = (0..combos)
-        .map(|c| {
-            let t = match cycle_axis {
-                Some(a) => axes[a].values[indices(&axes, c)[a]],
-                None => base_cfg.gait.cycle_time,
-            };
-            let n = (t * cycles as Real * rate).ceil() + 1.0;
-            if n > 0.0 && n <= MAX_SAMPLES as Real {
-                n
-            } else {
-                0.0
-            }
-        })
-        .sum();
-    if samples > MAX_SWEEP_SAMPLES as Real {
-        return Err(AppError::Argument {
-            arg: "--set, --rate, --cycles",
-            message: format!(
-                "{combos} combinations at {} Hz over {cycles} cycle(s) are {} samples (allowed: up to {MAX_SWEEP_SAMPLES} per sweep; fewer values, or a lower --rate or --cycles)",
-                num(rate),
-                count(samples)
-            ),
-        });
-    }
-
-    // Fail on an unwritable output before the work, not after it; the file
-    // (and its temporary) is made only once the results exist.
-    crate::output::check_output(out)?;
-    let job = Job {
-        base: &base,
-        axes: &axes,
-        rate,
-        cycles,
-        overrides,
-    };
-    let target = if std::io::stderr().is_terminal() {
-        ProgressDrawTarget::stderr()
-    } else {
-        ProgressDrawTarget::hidden()
-    };
-    let bar = ProgressBar::with_draw_target(Some(combos as u64), target);
-    if let Ok(style) =
-        ProgressStyle::with_template("sweep {bar:40} {pos}/{len} combinations, ETA {eta}")
-    {
-        bar.set_style(style);
-    }
-    let full: Vec<Result<Outcome, String>> = (0..combos)
-        .into_par_iter()
-        .map(|c| {
-            // After SIGINT/SIGTERM the remaining combinations are skipped.
-            if crate::output::signalled().is_some() {
-                return Err("interrupted".to_string());
-            }
-            let r = job.evaluate(c);
-            bar.inc(1);
-            r
-        })
-        .collect();
-    bar.finish_and_clear();
-    if let Some(signal) = crate::output::signalled() {
-        return Err(AppError::Interrupted { signal });
-    }
-    let outcomes: Vec<Result<Stats, String>> = full
-        .iter()
-        .map(|o| o.as_ref().map(|x| x.0.clone()).map_err(Clone::clone))
-        .collect();
-    let with_stability = base_cfg.stability.is_some();
-
-    let csv_err = |e: csv::Error| AppError::Output {
-        path: out.to_path_buf(),
-        cause: std::io::Error::other(e.to_string()),
-    };
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut head = header(&axes);
-    if with_stability {
-        head.extend(stability_header());
-    }
-    w.write_record(head).map_err(csv_err)?;
-    for (c, o) in outcomes.iter().enumerate() {
-        let mut r = row(&job.values(c), o);
-        if with_stability {
-            r.extend(stability_cells(&full[c]));
+        // The work: every combination's samples, before running any.
+        let cycle_key = KeyPath::parse("gait.cycle_time").ok();
+        let cycle_axis = axes
+            .iter()
+            .position(|a| cycle_key.as_ref().is_some_and(|k| a.paths.contains(k)));
+        let samples: Real = (0..combos)
+            .map(|c| {
+                let t = match cycle_axis {
+                    Some(a) => axes[a].values[indices(&axes, c)[a]],
+                    None => base_cfg.gait.cycle_time,
+                };
+                let n = (t * cycles as Real * rate).ceil() + 1.0;
+                if n > 0.0 && n <= MAX_SAMPLES as Real {
+                    n
+                } else {
+                    0.0
+                }
+            })
+            .sum();
+        if samples > MAX_SWEEP_SAMPLES as Real {
+            return Err(Error::Argument {
+                arg: "--set, --rate, --cycles",
+                message: format!(
+                    "{combos} combinations at {} Hz over {cycles} cycle(s) are {} samples (allowed: up to {MAX_SWEEP_SAMPLES} per sweep; fewer values, or a lower --rate or --cycles)",
+                    num(rate),
+                    count(samples)
+                ),
+            });
         }
-        w.write_record(r).map_err(csv_err)?;
-    }
-    let bytes = w.into_inner().map_err(|e| AppError::Output {
-        path: out.to_path_buf(),
-        cause: std::io::Error::other(e.to_string()),
-    })?;
-    crate::output::write_output(out, &bytes, stdout)?;
-
-    // The base design, for the effect of the optimum against it.
-    let base = {
-        let mut cfg = base_cfg.clone();
-        overrides.apply(&mut cfg);
-        let opts = SimOptions {
-            out: None,
+        Ok(Self {
+            base,
+            axes,
             rate,
             cycles,
-            allow_falls: true,
+            combos,
+        })
+    }
+
+    /// Combinations.
+    pub fn combinations(&self) -> usize {
+        self.combos
+    }
+
+    /// Runs every combination in parallel; `done` is called after each,
+    /// and once `stop` says so the remaining ones are skipped (their
+    /// outcome: `interrupted`).
+    pub fn run(
+        &self,
+        overrides: Overrides<'_>,
+        done: &(dyn Fn() + Sync),
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Vec<Result<Outcome, String>> {
+        (0..self.combos)
+            .into_par_iter()
+            .map(|c| {
+                if stop() {
+                    return Err("interrupted".to_string());
+                }
+                let r = self.evaluate(c, overrides);
+                done();
+                r
+            })
+            .collect()
+    }
+
+    /// The table, one CSV row per combination (`sweep.csv`).
+    ///
+    /// # Errors
+    /// The CSV writer's.
+    pub fn table(&self, full: &[Result<Outcome, String>]) -> Result<Vec<u8>, csv::Error> {
+        let with_stability = self.base.config().stability.is_some();
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let mut head = header(&self.axes);
+        if with_stability {
+            head.extend(stability_header());
+        }
+        w.write_record(head)?;
+        for (c, o) in full.iter().enumerate() {
+            let stats = o.as_ref().map(|x| x.0.clone()).map_err(Clone::clone);
+            let mut r = row(&self.values(c), &stats);
+            if with_stability {
+                r.extend(stability_cells(o));
+            }
+            w.write_record(r)?;
+        }
+        w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
+    }
+
+    /// The summary: what was swept, what was feasible, the best
+    /// combination per joint against the base design (the config as given,
+    /// with `overrides`, run here), and with contacts how many stay on the
+    /// wall. `out` is the table's name as the user gave it.
+    pub fn summary(
+        &self,
+        full: &[Result<Outcome, String>],
+        overrides: Overrides<'_>,
+        out: &str,
+        seconds: Real,
+    ) -> String {
+        let outcomes: Vec<Result<Stats, String>> = full
+            .iter()
+            .map(|o| o.as_ref().map(|x| x.0.clone()).map_err(Clone::clone))
+            .collect();
+        let base = {
+            let mut cfg = self.base.config().clone();
+            overrides(&mut cfg);
+            run(&cfg, self.rate, self.cycles).map(|o| o.0)
         };
-        simulate(&cfg, &opts)
-            .map(|s| s.stats)
-            .map_err(|e| sim_reason(&e))
-    };
-    let mut text = summary(&job, &outcomes, &base, out, started.elapsed().as_secs_f64());
-    if with_stability {
-        text.push_str(&holds_line(&job, &full));
+        let mut text = summary(self, &outcomes, &base, out, seconds);
+        if self.base.config().stability.is_some() {
+            text.push_str(&holds_line(self, full));
+        }
+        text
     }
-    if out.as_os_str() == "-" {
-        // The CSV took stdout: the summary goes to stderr.
-        let _ = std::io::Write::write_all(&mut std::io::stderr(), text.as_bytes());
-        return Ok(String::new());
-    }
-    Ok(text)
 }
 
 /// With contacts: how many feasible combinations stay on the wall (no
 /// falling sample), and the first in the grid's order.
-fn holds_line(job: &Job<'_>, full: &[Result<Outcome, String>]) -> String {
+fn holds_line(job: &Grid, full: &[Result<Outcome, String>]) -> String {
     let holds: Vec<usize> = (0..full.len())
         .filter(|&c| matches!(&full[c], Ok((_, Some(st))) if st.falling_samples == 0))
         .collect();
@@ -495,10 +502,10 @@ fn holds_line(job: &Job<'_>, full: &[Result<Outcome, String>]) -> String {
 }
 
 fn summary(
-    job: &Job<'_>,
+    job: &Grid,
     outcomes: &[Result<Stats, String>],
     base: &Result<Stats, String>,
-    out: &Path,
+    out: &str,
     seconds: Real,
 ) -> String {
     let feasible = outcomes.iter().filter(|o| o.is_ok()).count();
@@ -519,11 +526,7 @@ fn summary(
         outcomes.len() - feasible,
         seconds
     );
-    let _ = writeln!(
-        s,
-        "wrote {}",
-        crate::output::escape(&out.display().to_string())
-    );
+    let _ = writeln!(s, "wrote {}", tripod_config::fmt::terminal(out));
     let at = |c: usize| {
         job.axes
             .iter()
@@ -552,7 +555,7 @@ fn summary(
                 at(c)
             );
             let _ = writeln!(s, "  {}", against_base(base, j, v));
-            if let Some(edge) = on_edge(job.axes, c) {
+            if let Some(edge) = on_edge(&job.axes, c) {
                 let _ = writeln!(s, "  {edge}");
             }
         }

@@ -3,68 +3,88 @@
 //! against its motor's envelope and the cycle RMS against the rated torque;
 //! shared by `tripod check`, `tripod report` and `tripod fastest`.
 
-use crate::AppError;
-use crate::simulate::{check_size, sim_err};
+use crate::{Contacts, Error, Frame, Observer, Study};
 use std::fmt::Write as _;
 use tripod_config::{MotorSet, RobotConfig};
-use tripod_geometry::Real;
+use tripod_geometry::{LEGS, Real};
 use tripod_motor::{JointReport, MotorCheck, MotorReport, joint_name};
-use tripod_sim::{Controller, Stats, Tick, TickData, tick};
+use tripod_sim::Stats;
 
-/// Simulates one cycle of `cfg` at `rate` Hz and checks every joint against
-/// `motors`. The report holds the margins; `report.verdict()` says whether
-/// every motor can follow.
-pub(crate) fn check_motors(
+/// The motor envelope over a run, as an observer: every sample's (speed,
+/// torque) of every joint against its motor, and the RMS against the
+/// rated torque.
+#[derive(Debug, Clone)]
+pub struct MotorEnvelope<'a> {
+    check: MotorCheck,
+    config: &'a str,
+}
+
+impl<'a> MotorEnvelope<'a> {
+    /// An empty check of `cfg`'s `motors`.
+    pub fn new(cfg: &'a RobotConfig, motors: &MotorSet) -> Self {
+        Self {
+            check: MotorCheck::new(motors.motors()),
+            config: &cfg.source,
+        }
+    }
+
+    /// The report: the margins; `report.verdict()` says whether every
+    /// motor can follow.
+    pub fn report(&self) -> MotorReport {
+        self.check.report()
+    }
+}
+
+impl Observer for MotorEnvelope<'_> {
+    fn observe(&mut self, f: &Frame<'_>) -> Result<(), Error> {
+        let g = &f.tick.gait;
+        let speeds: [[Real; 2]; LEGS] = std::array::from_fn(|i| g.legs[i].qd);
+        let torques: [[Real; 2]; LEGS] = std::array::from_fn(|i| f.tick.torques.legs[i].total);
+        self.check
+            .add(f.time, &speeds, &torques)
+            .map_err(|cause| Error::MotorInput {
+                config: self.config.to_string(),
+                cause,
+            })
+    }
+}
+
+/// Simulates the checked cycles of `cfg` ([`Study::checked`]) at `rate` Hz
+/// and checks every joint against `motors`.
+pub fn check_motors(
     cfg: &RobotConfig,
     motors: &MotorSet,
     rate: Real,
-) -> Result<MotorReport, AppError> {
-    let (_, report) = run_cycle(cfg, Some(motors), rate)?;
-    Ok(report.unwrap_or_else(|| MotorCheck::new(motors.motors()).report()))
+) -> Result<MotorReport, Error> {
+    Ok(run_cycle(cfg, Some(motors), rate)?
+        .1
+        .unwrap_or_else(|| MotorCheck::new(motors.motors()).report()))
 }
 
-/// The motion of `cfg` at `rate` Hz, one cycle for a straight climb and
-/// every cycle a `[path]` holds (`Gait::planned_cycles`: each cycle of a
-/// curve loads the motors differently): its statistics and, with
-/// `motors`, the motor check of the same samples (`tripod optimize` scores
-/// and checks a design in one pass).
-pub(crate) fn run_cycle(
+/// The motion of `cfg` at `rate` Hz over its checked cycles: its statistics
+/// and, with `motors`, the motor check of the same samples.
+pub fn run_cycle(
     cfg: &RobotConfig,
     motors: Option<&MotorSet>,
     rate: Real,
-) -> Result<(Stats, Option<MotorReport>), AppError> {
-    let cycles = tripod_gait::Gait::planned_cycles(&cfg.gait);
-    check_size(cfg, rate, cycles)?;
-    let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, cycles)
-        .map_err(sim_err(cfg))?;
-    let mut data = TickData::new();
-    let mut out = Tick::default();
+) -> Result<(Stats, Option<MotorReport>), Error> {
+    let study = Study::checked(cfg)?;
+    crate::check_size(cfg, rate, study.cycles())?;
     let mut stats = Stats::default();
-    let mut check = motors.map(|m| MotorCheck::new(m.motors()));
-    for k in 0..ctrl.tick_count(rate).map_err(sim_err(cfg))? {
-        let t = ctrl.tick_time(k, rate);
-        tick(&ctrl, &mut data, t, &mut out).map_err(sim_err(cfg))?;
-        stats.add(&out);
-        if let Some(check) = &mut check {
-            let speeds = std::array::from_fn(|i| out.gait.legs[i].qd);
-            let torques = std::array::from_fn(|i| out.torques.legs[i].total);
-            check
-                .add(t, &speeds, &torques)
-                .map_err(|cause| AppError::MotorInput {
-                    config: cfg.source.clone(),
-                    cause,
-                })?;
-        }
-    }
-    Ok((stats, check.map(|c| c.report())))
+    let mut envelope = motors.map(|m| MotorEnvelope::new(cfg, m));
+    match envelope.as_mut() {
+        Some(e) => study.run(rate, Contacts::Off, &mut [&mut stats, e])?,
+        None => study.run(rate, Contacts::Off, &mut [&mut stats])?,
+    };
+    Ok((stats, envelope.map(|e| e.report())))
 }
 
 /// `Ok` with the report when every motor follows, else the violation as an
 /// error (exit 4).
-pub(crate) fn require(cfg: &RobotConfig, report: MotorReport) -> Result<MotorReport, AppError> {
+pub fn require(cfg: &RobotConfig, report: MotorReport) -> Result<MotorReport, Error> {
     match report.verdict() {
         Ok(()) => Ok(report),
-        Err(cause) => Err(AppError::Motor {
+        Err(cause) => Err(Error::Motor {
             config: cfg.source.clone(),
             cause,
         }),
@@ -151,7 +171,7 @@ fn joint_json(r: &JointReport, name: &str) -> JointMotorJson {
 }
 
 /// The report as JSON.
-pub(crate) fn json(report: &MotorReport, motors: &MotorSet, rate: Real) -> MotorsJson {
+pub fn json(report: &MotorReport, motors: &MotorSet, rate: Real) -> MotorsJson {
     let (leg, joint) = report.limiting();
     MotorsJson {
         rate_hz: rate,
@@ -171,12 +191,12 @@ pub(crate) fn json(report: &MotorReport, motors: &MotorSet, rate: Real) -> Motor
 }
 
 /// The report as text: one line per joint, then the limiting joint.
-pub(crate) fn render(m: &MotorsJson) -> String {
+pub fn render(m: &MotorsJson) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
         "  motors (one cycle at {} Hz, {} samples per joint):",
-        crate::output::num(m.rate_hz),
+        tripod_config::fmt::exact(m.rate_hz),
         m.samples
     );
     for j in &m.joints {
@@ -185,7 +205,7 @@ pub(crate) fn render(m: &MotorsJson) -> String {
             "    leg {} {:<4} {}: peak {:.4e} N m (stall {:.4e}), peak speed {:.4} rad/s (no-load {:.4}), RMS {:.4e} N m (rated {:.4e}); margins: envelope {:.4} at t = {:.4} s, thermal {:.4}",
             j.leg,
             j.joint,
-            crate::output::escape(&j.motor),
+            tripod_config::fmt::terminal(&j.motor),
             j.peak_torque_n_m,
             j.stall_torque_n_m,
             j.peak_speed_rad_s,

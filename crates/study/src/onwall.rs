@@ -1,6 +1,6 @@
-//! The per-sample stability outputs of `tripod simulate` (issue 11,
+//! The per-sample stability outputs of a run (issue 11,
 //! `docs/stability.md` section 11): at every sample of the run, the contact
-//! problem ([`tripod_config::Stability::problem`]) solved under the
+//! problem ([`crate::contact_problem`]) solved under the
 //! config's objective, each foot's wrench and margins, the robot's safety
 //! factor, the moment about the support line and each joint's bearing load
 //! ([`tripod_dynamics::LegDynamics::joint_wrenches`]), and their worst
@@ -12,21 +12,33 @@
 //! path the largest part (docs/stability.md section 9, docs/performance.md).
 
 use serde::Serialize;
-use std::cell::Cell;
 use tripod_config::Stability;
 use tripod_contact::{ContactProblem, Error as CErr, Fall, Objective, SafetyFactor, Solver, Vec3};
 use tripod_dynamics::{DynamicsModel, JointState};
+use tripod_geometry::LEGS;
 use tripod_record::{BearingLoad, FootStability, LegStability, StabilitySample};
 use tripod_sim::Tick;
 
-/// The evaluator of one run.
-pub(crate) struct OnWall<'a> {
+/// The contact analysis of one run's samples, in time order: one warm
+/// [`Solver`] kept across them.
+pub(crate) struct OnWallEvaluator<'a> {
     st: Stability,
     mass: f64,
     dynamics: &'a DynamicsModel,
     /// Kept across the run's samples (in time order): each solve and
     /// safety factor starts from the previous sample's.
-    solver: Cell<Solver>,
+    solver: Solver,
+}
+
+/// One sample's contact analysis: the problem, its outputs and the fall.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct OnWallSample {
+    /// The contact problem of the tick.
+    pub problem: ContactProblem,
+    /// The per-sample outputs.
+    pub outputs: StabilitySample,
+    /// The fall, when it falls.
+    pub fall: Option<Fall>,
 }
 
 /// What can go wrong beyond a fall: the solver broke down (one line).
@@ -36,9 +48,9 @@ pub(crate) type SolverFailure = String;
 /// feet on the surface (`u . M(p_a)`, `u` from the lower-index foot to the
 /// other), N m; `None` otherwise. Computed from the problem alone, so that a
 /// falling sample has it too.
-pub(crate) fn line_moment(p: &ContactProblem) -> Option<f64> {
-    let on: Vec<usize> = (0..3).filter(|&i| p.feet[i].in_contact).collect();
-    let [a, b] = on[..] else {
+pub fn line_moment(p: &ContactProblem) -> Option<f64> {
+    let mut on = (0..LEGS).filter(|&i| p.feet[i].in_contact);
+    let (Some(a), Some(b), None) = (on.next(), on.next(), on.next()) else {
         return None;
     };
     let pa = Vec3::new(p.feet[a].position.x, p.feet[a].position.y, 0.0);
@@ -51,24 +63,21 @@ pub(crate) fn line_moment(p: &ContactProblem) -> Option<f64> {
     Some((d / n).dot(&p.required.about(pa).moment))
 }
 
-impl<'a> OnWall<'a> {
-    /// `None` when the config has no contacts.
-    pub(crate) fn new(st: Option<Stability>, dynamics: &'a DynamicsModel) -> Option<Self> {
-        Some(Self {
-            st: st?,
+impl<'a> OnWallEvaluator<'a> {
+    /// The evaluator of `st` for a robot with `dynamics`.
+    pub(crate) fn new(st: Stability, dynamics: &'a DynamicsModel) -> Self {
+        Self {
+            st,
             mass: dynamics.total_mass(),
             dynamics,
-            solver: Cell::new(Solver::new()),
-        })
+            solver: Solver::new(),
+        }
     }
 
-    /// The outputs of one tick, and the fall when it falls. `Err`: the
-    /// solver broke down or an input is not finite.
-    pub(crate) fn sample(
-        &self,
-        tick: &Tick,
-    ) -> Result<(StabilitySample, Option<Fall>), SolverFailure> {
-        let p = crate::cmd::stability::problem(&self.st, self.mass, tick);
+    /// The analysis of one tick. `Err`: the solver broke down or an input
+    /// is not finite.
+    pub(crate) fn sample(&mut self, tick: &Tick) -> Result<OnWallSample, SolverFailure> {
+        let p = crate::stability::problem(&self.st, self.mass, tick);
         let line = line_moment(&p);
         let mut out = StabilitySample {
             line_moment: line,
@@ -76,14 +85,9 @@ impl<'a> OnWall<'a> {
         };
         let mut fall = None;
         let mut from_solution = None;
-        let mut solver = self.solver.get();
-        let solved = crate::cmd::stability::solve_tick(
-            &mut solver,
-            self.st.objective,
-            &p,
-            tick,
-            self.dynamics,
-        );
+        let solver = &mut self.solver;
+        let solved =
+            crate::stability::solve_tick(solver, self.st.objective, &p, tick, self.dynamics);
         match solved {
             Ok(sol) => {
                 let g = &tick.gait;
@@ -141,7 +145,6 @@ impl<'a> OnWall<'a> {
             Some(s) => Ok(Some(s)),
             None => solver.safety_factor(&p),
         };
-        self.solver.set(solver);
         out.safety_factor = match s {
             Ok(Some(SafetyFactor::Finite(s))) => Some(s),
             Ok(Some(SafetyFactor::Unlimited)) => None,
@@ -149,7 +152,11 @@ impl<'a> OnWall<'a> {
             Ok(None) | Err(CErr::Falls(_)) => Some(0.0),
             Err(e) => return Err(format!("contact solver: {e}")),
         };
-        Ok((out, fall))
+        Ok(OnWallSample {
+            problem: p,
+            outputs: out,
+            fall,
+        })
     }
 }
 
@@ -231,22 +238,22 @@ pub struct RunStability {
     /// The largest |moment about the support line|, N m, and when.
     pub max_abs_line_moment_n_m: Option<At>,
     /// Per leg.
-    pub legs: [LegWorst; 3],
+    pub legs: [LegWorst; LEGS],
     /// The smallest holding force per foot (N) that keeps the whole run on
     /// the wall at `S`, all holding forces scaled alike (`F_s S / min s*`);
     /// `null` for a foot with no holding limit or when no scaling holds.
-    pub smallest_holding_n: [Option<f64>; 3],
+    pub smallest_holding_n: [Option<f64>; LEGS],
     /// Wall time of the contact solves, s.
     pub solve_time_s: f64,
 }
 
 impl RunStability {
     /// Empty, for `st`.
-    pub(crate) fn new(st: &Stability) -> Self {
+    pub fn new(st: &Stability) -> Self {
         Self {
             gravity_m_s2: [st.gravity.x, st.gravity.y, st.gravity.z],
             safety_factor: st.safety_factor,
-            objective: crate::cmd::stability::objective_name(st.objective),
+            objective: crate::stability::objective_name(st.objective),
             samples: 0,
             falling_samples: 0,
             first_fall: None,
@@ -256,13 +263,13 @@ impl RunStability {
                 leg: i + 1,
                 ..LegWorst::default()
             }),
-            smallest_holding_n: [None; 3],
+            smallest_holding_n: [None; LEGS],
             solve_time_s: 0.0,
         }
     }
 
     /// Adds one sample at time `t` with the legs' phases (`support[i]`).
-    pub(crate) fn add(&mut self, t: f64, support: [bool; 3], s: &StabilitySample) {
+    pub fn add(&mut self, t: f64, support: [bool; LEGS], s: &StabilitySample) {
         self.samples += 1;
         if s.falls {
             self.falling_samples += 1;
@@ -282,7 +289,7 @@ impl RunStability {
                 max(&mut b.max_bending_n_m, bl.bending, t);
             }
         }
-        for i in 0..3 {
+        for i in 0..LEGS {
             if !support[i] {
                 continue;
             }
@@ -303,7 +310,7 @@ impl RunStability {
 
     /// Completes the smallest holding forces from the smallest safety
     /// factor (`st`'s holding forces scaled by `S / min s*`).
-    pub(crate) fn finish(&mut self, st: &Stability) {
+    pub fn finish(&mut self, st: &Stability) {
         self.smallest_holding_n = std::array::from_fn(|i| {
             let h = st.contacts[i].holding();
             match self.min_safety_factor {
@@ -324,9 +331,25 @@ fn at(a: &Option<At>, unit: &str) -> String {
     }
 }
 
+/// The stability outputs over a run are an observer: every sample's
+/// outputs and the first fall.
+impl crate::Observer for RunStability {
+    fn observe(&mut self, f: &crate::Frame<'_>) -> Result<(), crate::Error> {
+        if let Some(w) = &f.on_wall {
+            if let Some(fall) = w.fall {
+                self.first_fall.get_or_insert_with(|| {
+                    format!("t = {:.3} s, stage {}: {fall}", f.time, f.stage)
+                });
+            }
+            self.add(f.time, f.support(), w.outputs);
+        }
+        Ok(())
+    }
+}
+
 /// The text block of `tripod simulate` and `tripod report`: the worst
 /// instant of each quantity over the run.
-pub(crate) fn render(s: &RunStability) -> String {
+pub fn render(s: &RunStability) -> String {
     use std::fmt::Write as _;
     let mut o = String::new();
     let _ = writeln!(
@@ -335,7 +358,7 @@ pub(crate) fn render(s: &RunStability) -> String {
         s.samples, s.objective, s.safety_factor, s.falling_samples, s.solve_time_s
     );
     if let Some(f) = &s.first_fall {
-        let _ = writeln!(o, "  first fall: {}", crate::output::escape(f));
+        let _ = writeln!(o, "  first fall: {}", tripod_config::fmt::terminal(f));
     }
     let _ = writeln!(
         o,
@@ -367,7 +390,7 @@ pub(crate) fn render(s: &RunStability) -> String {
             );
         }
     }
-    let h: Vec<String> = (0..3)
+    let h: Vec<String> = (0..LEGS)
         .map(|i| match s.smallest_holding_n[i] {
             Some(v) => format!("foot {} {v:.3} N", i + 1),
             None => format!("foot {} -", i + 1),

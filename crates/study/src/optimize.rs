@@ -14,12 +14,12 @@
 //! the population is evaluated in parallel with rayon, and the result does
 //! not depend on the thread count).
 
-use crate::AppError;
-use crate::output::num;
+use crate::{Contacts, Error, Study};
 use std::fmt::Write as _;
 use tripod_config::RobotConfig;
 use tripod_config::edit::{Document, EditError, EditValue, KeyPath};
-use tripod_geometry::Real;
+use tripod_config::fmt::exact as num;
+use tripod_geometry::{LEGS, Real};
 use tripod_motor::MotorReport;
 use tripod_optimize::Infeasible;
 use tripod_sim::Stats;
@@ -59,8 +59,8 @@ pub struct Objective {
     pub terms: Vec<Term>,
 }
 
-fn obj_err(message: String) -> AppError {
-    AppError::Argument {
+fn obj_err(message: String) -> Error {
+    Error::Argument {
         arg: "--objective",
         message,
     }
@@ -68,8 +68,8 @@ fn obj_err(message: String) -> AppError {
 
 impl Objective {
     /// Parses `peak-torque` or `peak-torque=1,rms-torque=0.5`.
-    pub fn parse(spec: &str) -> Result<Self, AppError> {
-        let shown = |s: &str| crate::output::escape(s).into_owned();
+    pub fn parse(spec: &str) -> Result<Self, Error> {
+        let shown = |s: &str| tripod_config::fmt::terminal(s).into_owned();
         let mut terms: Vec<Term> = Vec::new();
         if spec.trim().is_empty() {
             return Err(obj_err(format!(
@@ -175,23 +175,26 @@ impl Metrics {
     }
 }
 
-/// The rate of `tripod check` for `cfg`'s gait: 1 kHz unless that is too
-/// many poses.
-fn check_rate(cfg: &RobotConfig) -> Result<Real, Infeasible> {
-    let gait = tripod_gait::Gait::new(&cfg.robot, &cfg.gait, &cfg.start, 1)
-        .map_err(|e| Infeasible::new(format!("gait: {e}"), 20.0))?;
-    let dt = crate::simulate::check_step(gait.duration(), 1000.0);
-    gait.check(dt)
-        .map_err(|e| Infeasible::new(format!("gait: {e}"), 10.0))?;
-    Ok(1.0 / dt)
-}
-
-/// Checks `cfg` as `tripod check` does and scores it; `Err` names the first
-/// check it fails.
+/// Checks `cfg` as `tripod check` does ([`crate::check`] at 1 kHz) and
+/// scores it on the same run; `Err` names the first check it fails (the
+/// gait, then the motors, then the contacts), with a penalty that orders
+/// the failures for the search.
 pub fn evaluate(cfg: &RobotConfig) -> Result<Metrics, Infeasible> {
-    let rate = check_rate(cfg)?;
-    let (stats, motors) = crate::motors::run_cycle(cfg, cfg.motors.as_ref(), rate)
-        .map_err(|e| Infeasible::new(e.message(), 10.0))?;
+    let gait = |e: Error| match e {
+        Error::Gait { cause, .. } => format!("gait: {cause}"),
+        e => e.message(),
+    };
+    let study = Study::checked(cfg).map_err(|e| Infeasible::new(gait(e), 20.0))?;
+    let dt = crate::check_step(study.gait().duration(), 1000.0);
+    let poses = study
+        .check_motion(1.0 / dt)
+        .map_err(|e| Infeasible::new(gait(e), 10.0))?;
+    let checked = crate::check::run_checks(&study, 1.0 / dt, poses, Contacts::Mark, false)
+        .map_err(|e| match e {
+            Error::Stability { line, .. } => Infeasible::new(format!("stability: {line}"), 6.0),
+            e => Infeasible::new(e.message(), 10.0),
+        })?;
+    let motors = checked.motors;
     if let Some(report) = &motors
         && let Err(v) = report.verdict()
     {
@@ -201,25 +204,22 @@ pub fn evaluate(cfg: &RobotConfig) -> Result<Metrics, Infeasible> {
             1.0 + (-margin).clamp(0.0, 4.0),
         ));
     }
-    let required_adhesion = match crate::cmd::stability::analyse(cfg, false) {
-        Ok(Some(s)) => Some(
-            s.stages
-                .iter()
-                .flat_map(|st| st.required_holding_n.iter().flatten().copied())
-                .fold(0.0, Real::max),
-        ),
-        Ok(None) => None,
-        Err(AppError::Stability { line, .. }) => {
-            return Err(Infeasible::new(format!("stability: {line}"), 6.0));
-        }
-        Err(e) => return Err(Infeasible::new(e.message(), 8.0)),
-    };
+    if let Some(line) = checked.first_fall {
+        return Err(Infeasible::new(format!("stability: {line}"), 6.0));
+    }
+    let required_adhesion = checked.stability.map(|s| {
+        s.stages
+            .iter()
+            .flat_map(|st| st.required_holding_n.iter().flatten().copied())
+            .fold(0.0, Real::max)
+    });
+    let stats = checked.stats;
     let j = stats.joints.iter().flatten();
     let peak_torque = j.clone().map(|s| s.total.peak()).fold(0.0, Real::max);
     let rms_torque = j.clone().map(|s| s.total.rms()).fold(0.0, Real::max);
     let energy: Real = j.map(|s| s.energy_abs).sum();
     let peak_of = |k: usize| {
-        (0..3)
+        (0..LEGS)
             .map(|l| stats.joints[l][k].total.peak())
             .fold(0.0, Real::max)
     };
@@ -257,8 +257,8 @@ pub enum Vary {
     },
 }
 
-fn vary_err(message: String) -> AppError {
-    AppError::Argument {
+fn vary_err(message: String) -> Error {
+    Error::Argument {
         arg: "--vary",
         message,
     }
@@ -266,7 +266,7 @@ fn vary_err(message: String) -> AppError {
 
 const VARY_FORMS: &str = "KEY=LO..HI (a range) or KEY=A,B,... (choices)";
 
-fn bound(text: &str, what: &str, spec: &str) -> Result<Real, AppError> {
+fn bound(text: &str, what: &str, spec: &str) -> Result<Real, Error> {
     let t = text.trim();
     match t.parse::<Real>() {
         Ok(v) if v.is_finite() => Ok(v),
@@ -281,8 +281,8 @@ fn bound(text: &str, what: &str, spec: &str) -> Result<Real, AppError> {
 
 impl Vary {
     /// Parses one `--vary`.
-    pub fn parse(spec: &str) -> Result<Self, AppError> {
-        let shown = crate::output::escape(spec).into_owned();
+    pub fn parse(spec: &str) -> Result<Self, Error> {
+        let shown = tripod_config::fmt::terminal(spec).into_owned();
         let (key, values) = spec
             .split_once('=')
             .ok_or_else(|| vary_err(format!("`{shown}` is not {VARY_FORMS}")))?;
@@ -356,8 +356,8 @@ pub fn option_text(v: &EditValue) -> String {
 pub fn check_keys(
     doc: &Document,
     vary: &[Vary],
-    context: impl Fn(usize, AppError) -> AppError,
-) -> Result<(), AppError> {
+    context: impl Fn(usize, Error) -> Error,
+) -> Result<(), Error> {
     for (k, v) in vary.iter().enumerate() {
         if vary[..k].iter().any(|w| w.key() == v.key()) {
             return Err(context(
@@ -448,7 +448,7 @@ pub fn rows(obj: &Objective, before: Option<&Metrics>, after: &Metrics) -> Vec<R
             after: after.metric(k),
         });
     }
-    for l in 0..3 {
+    for l in 0..LEGS {
         for j in 0..2 {
             let of = |m: &Metrics| {
                 let s = &m.stats.joints[l][j];

@@ -1,32 +1,25 @@
-//! The stability analysis of `tripod check` and `tripod report` (issue 11,
-//! `docs/stability.md`): does the robot stay on the wall over one cycle?
+//! The contact analysis of a run (issue 11, `docs/stability.md`): the
+//! contact problem of a control tick ([`problem`]), its solve under the
+//! config's objective ([`solve_tick`]), and the stage table of `tripod
+//! check` and `tripod report` ([`CycleStability`], an observer of the run
+//! loop).
 //!
-//! Runs only when the config has `[surface]` or a `legs[i].contact`. Every
-//! sample at [`RATE_HZ`] builds the contact problem from the control tick:
-//! the planar required wrench (`torques.required`: `m (a - g)` of trunk and
-//! links, its moment about the CG) placed at the CG `(x, y, h)`, plus the
-//! out-of-plane weight `-M g_z` there. Assumption (the planar model has no
-//! link heights): every body's centre of mass is at the trunk's height `h`
-//! and the out-of-plane weight acts at the CG. One warm
-//! [`tripod_contact::Solver`] solves every sample in time order (the
-//! objective's distribution, then the safety factor; docs/stability.md §9).
+//! Assumption (the planar model has no link heights): every body's centre
+//! of mass is at the trunk's height `h` and the out-of-plane weight acts at
+//! the CG. One warm [`tripod_contact::Solver`] solves every sample in time
+//! order (the objective's distribution, then the safety factor;
+//! docs/stability.md §9); the run loop keeps it.
 
-use crate::AppError;
+use crate::{Error, Frame, Observer};
 use serde::Serialize;
 use std::fmt::Write as _;
 use tripod_config::{RobotConfig, Stability};
 use tripod_contact::{
-    ContactProblem, Error as CErr, LegTorque, Matrix2, Objective, SafetyFactor, Solution, Solver,
-    Vec3,
+    ContactProblem, Error as CErr, LegTorque, Matrix2, Objective, Solution, Solver, Vec3,
 };
 use tripod_dynamics::DynamicsModel;
-use tripod_sim::{Controller, Tick, TickData, tick};
-
-/// Samples per second of the stability analysis: one cycle at 100 Hz
-/// (601 samples of the paper's 6 s cycle; the figures in docs/stability.md
-/// are at this rate). `tripod simulate` gives the same outputs at its own
-/// rate, 1 kHz by default.
-pub const RATE_HZ: f64 = 100.0;
+use tripod_geometry::LEGS;
+use tripod_sim::Tick;
 
 /// One stage's figures.
 #[derive(Debug, Clone, Serialize)]
@@ -38,7 +31,7 @@ pub struct StageJson {
     /// Per leg, the largest required holding force over the stage under the
     /// objective's distribution, N (`null` for the swing leg, or when every
     /// sample of the stage falls).
-    pub required_holding_n: [Option<f64>; 3],
+    pub required_holding_n: [Option<f64>; LEGS],
     /// The smallest safety factor `s*` over the stage (`null`: unlimited or
     /// not defined, such as for falling samples).
     pub min_safety_factor: Option<f64>,
@@ -68,14 +61,14 @@ pub struct StabilityJson {
     /// The smallest holding force per foot (N) that keeps the whole cycle
     /// on the wall at `S`, all holding forces scaled alike; `null` for a
     /// foot with no holding limit, or when no scaling holds.
-    pub smallest_holding_n: [Option<f64>; 3],
+    pub smallest_holding_n: [Option<f64>; LEGS],
     /// `tripod report` only (else `null`s): the smallest holding force of
     /// each foot alone (N) that keeps the whole cycle on the wall at `S`,
     /// the other feet keeping their configured holding forces (by
     /// bisection, to 1e-4 of the configured value, on whether every sample
     /// has an admissible wrench); `null` for a foot with no holding limit,
     /// or when the cycle falls as configured.
-    pub smallest_holding_alone_n: [Option<f64>; 3],
+    pub smallest_holding_alone_n: [Option<f64>; LEGS],
     /// The smallest safety factor over the cycle and when.
     pub min_safety_factor: Option<f64>,
     /// When, s.
@@ -86,31 +79,42 @@ pub struct StabilityJson {
     pub max_line_moment_time_s: Option<f64>,
 }
 
-fn fall_err(cfg: &RobotConfig, line: String) -> AppError {
-    AppError::Stability {
+fn fall_err(cfg: &RobotConfig, line: String) -> Error {
+    Error::Stability {
         config: cfg.source.clone(),
         line,
     }
 }
 
-/// The contact problem of one control tick ([`Stability::problem`] at the
-/// tick's CG, required wrench and feet): what `check`, `report`,
-/// `simulate` and the benches solve.
+/// The contact problem of one control tick (`docs/stability.md` section
+/// 10): the tick's planar required wrench of trunk and links
+/// (`torques.required`: the force in the wall plane, its moment about the
+/// CG about `+z`) placed at the CG `(x, y, h)`, plus the out-of-plane
+/// weight `-M g_z` there, and each foot with its contact model, on the
+/// surface when it supports. Every body's centre of mass is taken at the
+/// trunk's height (the planar model has no link heights). What `check`,
+/// `report`, `simulate` and the benches solve.
 pub fn problem(st: &Stability, mass: f64, out: &Tick) -> ContactProblem {
     let s = &out.gait;
     let req = out.torques.required;
-    st.problem(
-        Vec3::new(s.body.x, s.body.y, s.body.z),
-        [req.force.x, req.force.y],
-        req.moment,
-        mass,
-        std::array::from_fn(|i| [s.legs[i].foot_world.x, s.legs[i].foot_world.y]),
-        std::array::from_fn(|i| s.legs[i].phase == tripod_gait::Phase::Support),
-    )
+    let f = Vec3::new(req.force.x, req.force.y, -mass * st.gravity.z);
+    let cg = Vec3::new(s.body.x, s.body.y, s.body.z);
+    ContactProblem {
+        required: tripod_contact::Wrench3 {
+            force: f,
+            moment: cg.cross(&f) + Vec3::new(0.0, 0.0, req.moment),
+        },
+        feet: std::array::from_fn(|i| tripod_contact::Foot {
+            position: tripod_contact::Vec2::new(s.legs[i].foot_world.x, s.legs[i].foot_world.y),
+            contact: st.contacts[i],
+            in_contact: s.legs[i].phase == tripod_gait::Phase::Support,
+        }),
+        safety_factor: st.safety_factor,
+    }
 }
 
 /// The objective's name as the config spells it (`surface.objective`).
-pub(crate) fn objective_name(o: Objective) -> &'static str {
+pub fn objective_name(o: Objective) -> &'static str {
     match o {
         Objective::MaxMargin => "max-margin",
         Objective::MinTorque => "min-torque",
@@ -141,7 +145,7 @@ pub fn solve_tick(
     }
     let (sn, cs) = out.gait.heading.sin_cos();
     let turn = Matrix2::new(cs, -sn, sn, cs);
-    let legs: [LegTorque; 3] = std::array::from_fn(|i| {
+    let legs: [LegTorque; LEGS] = std::array::from_fn(|i| {
         let t = &out.torques.legs[i];
         LegTorque {
             jacobian: turn * dynamics.legs()[i].leg().jacobian_at(&out.gait.legs[i].pose),
@@ -153,139 +157,156 @@ pub fn solve_tick(
     solver.solve_min_torque(p, &legs)
 }
 
-/// The analysis over one cycle; `None` without contacts. A fall is an error
-/// (exit 4, one line) unless `allow_falls`.
-pub(crate) fn analyse(
-    cfg: &RobotConfig,
-    allow_falls: bool,
-) -> Result<Option<StabilityJson>, AppError> {
-    analyse_with(cfg, allow_falls, false)
+/// The stage table of a run's contact analysis (what `tripod check` and
+/// `tripod report` print), built sample by sample as an observer; with
+/// `alone`, it keeps every problem for [`StabilityJson::smallest_holding_alone_n`].
+#[derive(Debug, Clone)]
+pub struct CycleStability {
+    st: Stability,
+    rate: f64,
+    alone: bool,
+    stages: Vec<StageJson>,
+    samples: usize,
+    falling: usize,
+    min_s: Option<(f64, f64)>,
+    max_line: Option<(f64, f64)>,
+    no_scaling_holds: bool,
+    first_fall: Option<String>,
+    problems: Vec<(f64, ContactProblem)>,
 }
 
-/// [`analyse`], and with `alone` each foot's smallest holding force alone
-/// ([`StabilityJson::smallest_holding_alone_n`], what `tripod report` adds).
-pub(crate) fn analyse_with(
-    cfg: &RobotConfig,
-    allow_falls: bool,
-    alone: bool,
-) -> Result<Option<StabilityJson>, AppError> {
-    let Some(st) = cfg.stability else {
-        return Ok(None);
-    };
-    let sim = |cause| AppError::Sim {
-        config: cfg.source.clone(),
-        cause,
-    };
-    let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).map_err(sim)?;
-    let mut data = TickData::new();
-    let mut out = Tick::default();
-    let n = ctrl.tick_count(RATE_HZ).map_err(sim)?;
-    let mass = ctrl.dynamics().total_mass();
-    let mut stages: Vec<StageJson> = (0..3)
-        .map(|k| StageJson {
-            stage: k + 1,
-            feet_in_contact: vec![],
-            required_holding_n: [None; 3],
-            min_safety_factor: None,
-            min_safety_factor_time_s: None,
-            fall: None,
-        })
-        .collect();
-    let mut falling = 0;
-    let mut min_s: Option<(f64, f64)> = None;
-    let mut max_line: Option<(f64, f64)> = None;
-    let mut no_scaling_holds = false;
-    let mut solver = Solver::new();
-    let mut problems = Vec::with_capacity(if alone { n } else { 0 });
-    for k in 0..n {
-        let t = ctrl.tick_time(k, RATE_HZ);
-        tick(&ctrl, &mut data, t, &mut out).map_err(sim)?;
-        let stage = out.gait.stage.min(2);
-        let p = problem(&st, mass, &out);
-        if alone {
-            problems.push((t, p));
+impl CycleStability {
+    /// An empty table for `st`, sampled at `rate` Hz; with `alone`, each
+    /// foot's smallest holding force alone is found at [`Self::finish`].
+    pub fn new(st: Stability, rate: f64, alone: bool) -> Self {
+        Self {
+            st,
+            rate,
+            alone,
+            stages: (0..LEGS)
+                .map(|k| StageJson {
+                    stage: k + 1,
+                    feet_in_contact: vec![],
+                    required_holding_n: [None; LEGS],
+                    min_safety_factor: None,
+                    min_safety_factor_time_s: None,
+                    fall: None,
+                })
+                .collect(),
+            samples: 0,
+            falling: 0,
+            min_s: None,
+            max_line: None,
+            no_scaling_holds: false,
+            first_fall: None,
+            problems: Vec::new(),
         }
-        let sg = &mut stages[stage];
+    }
+
+    /// The first fall, one line (time, stage, feet, mode, values).
+    pub fn first_fall(&self) -> Option<&str> {
+        self.first_fall.as_deref()
+    }
+
+    /// The table, with the smallest holding forces.
+    ///
+    /// # Errors
+    /// The contact solver broke down in the search for a foot's smallest
+    /// holding force alone (one line, with the time).
+    pub fn finish(self, cfg: &RobotConfig) -> Result<StabilityJson, Error> {
+        let st = self.st;
+        let min_s = self.min_s;
+        let smallest = std::array::from_fn(|i| {
+            let h = st.contacts[i].holding();
+            match min_s {
+                _ if !h.is_finite() || self.no_scaling_holds => None,
+                Some((s, _)) => Some(h * st.safety_factor / s),
+                None => Some(0.0),
+            }
+        });
+        let mut smallest_alone = [None; LEGS];
+        if self.alone && self.falling == 0 {
+            for (i, slot) in smallest_alone.iter_mut().enumerate() {
+                *slot = smallest_alone_of(&self.problems, i, st.contacts[i].holding()).map_err(
+                    |(t, e)| fall_err(cfg, format!("t = {t:.3} s: contact solver: {e}")),
+                )?;
+            }
+        }
+        Ok(StabilityJson {
+            rate_hz: self.rate,
+            samples: self.samples,
+            gravity_m_s2: [st.gravity.x, st.gravity.y, st.gravity.z],
+            safety_factor: st.safety_factor,
+            objective: objective_name(st.objective),
+            stages: self.stages,
+            falling_samples: self.falling,
+            smallest_holding_n: smallest,
+            smallest_holding_alone_n: smallest_alone,
+            min_safety_factor: min_s.map(|x| x.0),
+            min_safety_factor_time_s: min_s.map(|x| x.1),
+            max_line_moment_n_m: self.max_line.map(|x| x.0),
+            max_line_moment_time_s: self.max_line.map(|x| x.1),
+        })
+    }
+}
+
+impl Observer for CycleStability {
+    fn observe(&mut self, f: &Frame<'_>) -> Result<(), Error> {
+        let Some(w) = &f.on_wall else {
+            return Ok(());
+        };
+        let (t, p, out) = (f.time, w.problem, w.outputs);
+        self.samples += 1;
+        if self.alone {
+            self.problems.push((t, *p));
+        }
+        let sg = &mut self.stages[f.stage - 1];
         if sg.feet_in_contact.is_empty() {
-            sg.feet_in_contact = (0..3)
+            sg.feet_in_contact = (0..LEGS)
                 .filter(|&i| p.feet[i].in_contact)
                 .map(|i| i + 1)
                 .collect();
         }
-        match solve_tick(&mut solver, st.objective, &p, &out, ctrl.dynamics()) {
-            Ok(sol) => {
-                for i in 0..3 {
+        match (w.fall, &out.legs) {
+            (Some(fall), _) => {
+                self.falling += 1;
+                let line = format!("t = {t:.3} s, stage {}: {fall}", f.stage);
+                self.first_fall.get_or_insert_with(|| line.clone());
+                sg.fall.get_or_insert(line);
+                // The safety factor below says by how much it falls short.
+            }
+            (None, Some(legs)) => {
+                for i in 0..LEGS {
                     if p.feet[i].in_contact {
-                        let r = sol.feet[i].required_holding;
+                        let r = legs[i].foot.required_holding;
                         let e = sg.required_holding_n[i].get_or_insert(r);
                         *e = e.max(r);
                     }
                 }
-                if let Some(m) = sol.line_moment
-                    && max_line.is_none_or(|(v, _)| m.abs() > v)
+                if let Some(m) = out.line_moment
+                    && self.max_line.is_none_or(|(v, _)| m.abs() > v)
                 {
-                    max_line = Some((m.abs(), t));
+                    self.max_line = Some((m.abs(), t));
                 }
             }
-            Err(CErr::Falls(fall)) => {
-                let line = format!("t = {t:.3} s, stage {}: {fall}", stage + 1);
-                if !allow_falls {
-                    return Err(fall_err(cfg, line));
-                }
-                falling += 1;
-                sg.fall.get_or_insert(line);
-                // The safety factor below says by how much it falls short.
-            }
-            Err(e) => return Err(fall_err(cfg, format!("t = {t:.3} s: contact solver: {e}"))),
+            (None, None) => {}
         }
-        match solver.safety_factor(&p) {
-            Ok(Some(SafetyFactor::Finite(s))) => {
+        match out.safety_factor {
+            // No uniform scaling of the holding forces holds the robot.
+            Some(s) if s <= 0.0 => self.no_scaling_holds = true,
+            Some(s) => {
                 if sg.min_safety_factor.is_none_or(|v| s < v) {
                     sg.min_safety_factor = Some(s);
                     sg.min_safety_factor_time_s = Some(t);
                 }
-                if min_s.is_none_or(|(v, _)| s < v) {
-                    min_s = Some((s, t));
+                if self.min_s.is_none_or(|(v, _)| s < v) {
+                    self.min_s = Some((s, t));
                 }
             }
-            Ok(Some(SafetyFactor::Unlimited)) => {}
-            Ok(None) | Err(CErr::Falls(_)) => no_scaling_holds = true,
-            Err(e) => return Err(fall_err(cfg, format!("t = {t:.3} s: contact solver: {e}"))),
+            None => {}
         }
+        Ok(())
     }
-    let smallest = std::array::from_fn(|i| {
-        let h = st.contacts[i].holding();
-        match min_s {
-            _ if !h.is_finite() || no_scaling_holds => None,
-            Some((s, _)) => Some(h * st.safety_factor / s),
-            None => Some(0.0),
-        }
-    });
-    let smallest_alone = if alone && falling == 0 {
-        let mut v = [None; 3];
-        for (i, slot) in v.iter_mut().enumerate() {
-            *slot = smallest_alone(&problems, i, st.contacts[i].holding())
-                .map_err(|(t, e)| fall_err(cfg, format!("t = {t:.3} s: contact solver: {e}")))?;
-        }
-        v
-    } else {
-        [None; 3]
-    };
-    Ok(Some(StabilityJson {
-        rate_hz: RATE_HZ,
-        samples: n,
-        gravity_m_s2: [st.gravity.x, st.gravity.y, st.gravity.z],
-        safety_factor: st.safety_factor,
-        objective: objective_name(st.objective),
-        stages,
-        falling_samples: falling,
-        smallest_holding_n: smallest,
-        smallest_holding_alone_n: smallest_alone,
-        min_safety_factor: min_s.map(|x| x.0),
-        min_safety_factor_time_s: min_s.map(|x| x.1),
-        max_line_moment_n_m: max_line.map(|x| x.0),
-        max_line_moment_time_s: max_line.map(|x| x.1),
-    }))
 }
 
 /// The smallest holding force of foot `i` alone (the others as in the
@@ -294,7 +315,7 @@ pub(crate) fn analyse_with(
 /// `configured`: feasibility grows with the holding force (the foot's
 /// limits only widen), so the bracket's upper end is the answer. `None`
 /// for a foot without a holding limit or never on the surface.
-fn smallest_alone(
+fn smallest_alone_of(
     problems: &[(f64, ContactProblem)],
     i: usize,
     configured: f64,
@@ -342,7 +363,7 @@ fn n(x: Option<f64>, unit: &str) -> String {
 }
 
 /// The text block of `tripod check` and `tripod report`.
-pub(crate) fn render(s: &StabilityJson) -> String {
+pub fn render(s: &StabilityJson) -> String {
     let mut o = String::new();
     let g = s.gravity_m_s2;
     let _ = writeln!(
@@ -357,7 +378,7 @@ pub(crate) fn render(s: &StabilityJson) -> String {
             let _ = writeln!(o, " FALLS: {f}");
             continue;
         }
-        let need: Vec<String> = (0..3)
+        let need: Vec<String> = (0..LEGS)
             .filter_map(|i| sg.required_holding_n[i].map(|v| format!("foot {} {v:.3} N", i + 1)))
             .collect();
         let _ = write!(o, " required holding force {}", need.join(", "));
@@ -382,7 +403,7 @@ pub(crate) fn render(s: &StabilityJson) -> String {
 
 /// The extra lines of `tripod report`: the worst instants and the smallest
 /// holding force per foot.
-pub(crate) fn render_report(s: &StabilityJson) -> String {
+pub fn render_report(s: &StabilityJson) -> String {
     let mut o = render(s);
     let at = |v: Option<f64>, t: Option<f64>, unit: &str| match (v, t) {
         (Some(v), Some(t)) => format!("{v:.4}{unit} at t = {t:.3} s"),
@@ -417,6 +438,7 @@ pub(crate) fn render_report(s: &StabilityJson) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use tripod_sim::{Controller, TickData, tick};
 
     /// The tick of the cups config followed by its contact problem and the
     /// warm solves `tripod simulate` does at every sample (each objective's
@@ -427,7 +449,7 @@ mod tests {
     fn cups() -> (Stability, Controller, f64) {
         let cfg = tripod_config::parse(
             "configs/hazra-hui-cups.toml",
-            include_str!("../../../../configs/hazra-hui-cups.toml"),
+            include_str!("../../../configs/hazra-hui-cups.toml"),
         )
         .unwrap();
         let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();

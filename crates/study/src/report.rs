@@ -1,8 +1,10 @@
-//! `tripod report`: the numbers a motor is chosen by.
+//! The report of a run (`tripod report`): the numbers a motor is chosen
+//! by, beside the paper's ranges, as text and JSON.
 
 use crate::simulate::Summary;
 use serde::Serialize;
 use std::fmt::Write as _;
+use tripod_geometry::LEGS;
 use tripod_record::{COMPONENTS, PAPER_RANGES, total_range};
 use tripod_sim::ComponentStats;
 
@@ -22,7 +24,7 @@ pub fn render(s: &Summary) -> String {
         out,
         "  leg joint component          min          max          rms"
     );
-    for l in 0..3 {
+    for l in 0..LEGS {
         for j in 0..2 {
             let st = &s.stats.joints[l][j];
             for comp in &COMPONENTS {
@@ -62,7 +64,7 @@ pub fn render(s: &Summary) -> String {
         out,
         "  leg joint  speed rad/s     power W  |P| J/cycle  work J/cycle"
     );
-    for l in 0..3 {
+    for l in 0..LEGS {
         for j in 0..2 {
             let st = &s.stats.joints[l][j];
             let _ = writeln!(
@@ -123,7 +125,7 @@ pub struct ReportJson<'a> {
     /// The run: schema, robot, source, mode, model, foot_reactions, cycles,
     /// rate_hz, samples.
     #[serde(flatten)]
-    pub run: crate::simulate::RunJson<'a>,
+    pub run: crate::RunJson<'a>,
     /// Per leg and joint, leg-major.
     pub joints: Vec<ReportJointJson>,
     /// Largest |foot force| per leg, N (JSON key `peak_foot_force_N`).
@@ -209,7 +211,7 @@ fn mmr(c: &ComponentStats) -> MinMaxRms {
 pub fn json(s: &Summary) -> ReportJson<'_> {
     let cycles = s.cycles as f64;
     let mut joints = Vec::with_capacity(6);
-    for l in 0..3 {
+    for l in 0..LEGS {
         for j in 0..2 {
             let st = &s.stats.joints[l][j];
             joints.push(ReportJointJson {
@@ -246,4 +248,53 @@ pub fn json(s: &Summary) -> ReportJson<'_> {
         peak_foot_force_n: s.stats.peak_foot_force,
         paper_ranges_nm,
     }
+}
+
+/// What `tripod report` finds in one run: the run's summary, the stage
+/// table of its contact analysis (with each foot's smallest holding force
+/// alone) and its motor check, all from the same samples.
+#[derive(Debug, Clone)]
+pub struct Reported {
+    /// The run.
+    pub summary: Summary,
+    /// The stage table, with contacts configured.
+    pub stability: Option<crate::StabilityJson>,
+    /// The motor check, with `[motors]` configured.
+    pub motors: Option<tripod_motor::MotorReport>,
+}
+
+/// Plans and runs `cfg` with `opts` for its report.
+///
+/// # Errors
+/// Those of [`crate::plan`] and [`crate::simulate`], and a contact solver
+/// that breaks down in the search for a foot's smallest holding force.
+pub fn report(
+    cfg: &tripod_config::RobotConfig,
+    opts: &crate::SimOptions,
+) -> Result<Reported, crate::Error> {
+    let study = crate::plan(cfg, opts)?;
+    let mut stages = cfg
+        .stability
+        .map(|st| crate::CycleStability::new(st, opts.rate, true));
+    let mut envelope = cfg
+        .motors
+        .as_ref()
+        .map(|m| crate::MotorEnvelope::new(cfg, m));
+    let mut observers: Vec<&mut dyn crate::Observer> = Vec::new();
+    if let Some(s) = stages.as_mut() {
+        observers.push(s);
+    }
+    if let Some(e) = envelope.as_mut() {
+        observers.push(e);
+    }
+    let sinks = crate::Sinks {
+        observers,
+        ..crate::Sinks::default()
+    };
+    let (summary, _) = crate::simulate(&study, opts, sinks)?;
+    Ok(Reported {
+        summary,
+        stability: stages.map(|s| s.finish(cfg)).transpose()?,
+        motors: envelope.map(|e| e.report()),
+    })
 }

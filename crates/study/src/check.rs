@@ -1,0 +1,99 @@
+//! The check study of `tripod check`, `tripod report` (its motors and
+//! stage table) and `tripod optimize` (a design's feasibility): the whole
+//! motion's poses against the workspace rule, then one run at the check's
+//! rate with the statistics, the stage table of the contact analysis and
+//! the motor envelope as observers of the same samples.
+
+use crate::{Contacts, CycleStability, Error, MotorEnvelope, Observer, Study, gait_err};
+use tripod_config::RobotConfig;
+use tripod_geometry::Real;
+use tripod_motor::MotorReport;
+use tripod_sim::Stats;
+
+/// What a check found.
+#[derive(Debug, Clone)]
+pub struct Checked {
+    /// The rate of the poses checked and of the run, Hz: the rate asked
+    /// for, or less when the motion would take more than
+    /// [`crate::MAX_SAMPLES`] poses ([`crate::check_step`]).
+    pub rate: Real,
+    /// Poses checked against the workspace rule.
+    pub poses: usize,
+    /// Cycles run ([`Study::checked`]).
+    pub cycles: usize,
+    /// Samples of the run.
+    pub samples: usize,
+    /// The run's statistics.
+    pub stats: Stats,
+    /// The contact analysis's stage table, with contacts configured.
+    pub stability: Option<crate::StabilityJson>,
+    /// The first fall (with falls marked), one line.
+    pub first_fall: Option<String>,
+    /// The motor check, with `[motors]` configured (a motor that cannot
+    /// follow is in the report, not an error: see [`crate::motors::require`]).
+    pub motors: Option<MotorReport>,
+}
+
+/// Checks `cfg` over its checked cycles at `rate` Hz: every pose, then
+/// one run with the contact analysis (a fall is an error unless
+/// `allow_falls`) and the motor envelope; with `alone`, each foot's
+/// smallest holding force alone is searched too.
+///
+/// # Errors
+/// A gait that cannot be planned, an infeasible pose (with its leg and
+/// time), a tick that fails, a fall (without `allow_falls`), a contact
+/// solver that breaks down.
+pub fn check(
+    cfg: &RobotConfig,
+    rate: Real,
+    allow_falls: bool,
+    alone: bool,
+) -> Result<Checked, Error> {
+    crate::check_options(rate, 1)?;
+    let study = Study::checked(cfg)?;
+    let dt = crate::check_step(study.gait().duration(), rate);
+    let rate = 1.0 / dt;
+    let poses = study.gait().check(dt).map_err(gait_err(cfg))?;
+    let contacts = if allow_falls {
+        Contacts::Mark
+    } else {
+        Contacts::Stop
+    };
+    run_checks(&study, rate, poses, contacts, alone)
+}
+
+/// The run of [`check`] on a planned and pose-checked `study`.
+pub(crate) fn run_checks(
+    study: &Study<'_>,
+    rate: Real,
+    poses: usize,
+    contacts: Contacts,
+    alone: bool,
+) -> Result<Checked, Error> {
+    let cfg = study.config();
+    let mut stats = Stats::default();
+    let mut stages = cfg.stability.map(|st| CycleStability::new(st, rate, alone));
+    let mut envelope = cfg.motors.as_ref().map(|m| MotorEnvelope::new(cfg, m));
+    let mut observers: Vec<&mut dyn Observer> = vec![&mut stats];
+    if let Some(s) = stages.as_mut() {
+        observers.push(s);
+    }
+    if let Some(e) = envelope.as_mut() {
+        observers.push(e);
+    }
+    let ran = study.run(rate, contacts, &mut observers)?;
+    drop(observers);
+    let first_fall = stages
+        .as_ref()
+        .and_then(|s| s.first_fall().map(str::to_string));
+    Ok(Checked {
+        first_fall,
+        rate,
+        poses,
+        cycles: study.cycles(),
+        samples: ran.samples,
+        stats,
+        stability: stages.map(|s| s.finish(cfg)).transpose()?,
+        motors: envelope.map(|e| e.report()),
+    })
+}
