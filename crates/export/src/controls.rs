@@ -6,8 +6,8 @@ use crate::xml::num;
 use std::fmt::Write as _;
 use tripod_config::RobotConfig;
 use tripod_gait::Phase;
-use tripod_geometry::Real;
-use tripod_sim::{Controller, Tick, TickData, tick};
+use tripod_geometry::{LEGS, Real};
+use tripod_sim::Tick;
 
 /// The most samples [`controls`] writes (about 0.4 GB of text).
 pub const MAX_CONTROL_SAMPLES: usize = 1_000_000;
@@ -46,7 +46,7 @@ pub fn controls_header() -> String {
     let mut h = String::from(
         "t_s,body_x_m,body_y_m,body_z_m,body_vx_m_s,body_vy_m_s,body_ax_m_s2,body_ay_m_s2",
     );
-    for n in 1..=3 {
+    for n in 1..=LEGS {
         let _ = write!(
             h,
             ",leg{n}_adhere,leg{n}_q1_rad,leg{n}_q2_rad,leg{n}_qd1_rad_s,leg{n}_qd2_rad_s,\
@@ -96,28 +96,21 @@ pub fn controls(cfg: &RobotConfig, opts: &ControlsOptions) -> Result<String, Err
             allowed: "1 to 10000",
         });
     }
-    let ctrl = Controller::new(
-        &cfg.robot,
-        &cfg.gait,
-        &cfg.start,
-        &cfg.dynamics,
-        opts.cycles,
-    )?;
+    let study = tripod_study::Study::new(cfg, opts.cycles).map_err(from_study)?;
     // The whole motion is checked at 1 kHz at least, whatever the rate (as
     // `tripod simulate` does).
     let dt = (1.0 / opts.rate).min(1e-3);
-    ctrl.gait()
-        .check(dt.max(ctrl.gait().duration() / (MAX_CONTROL_SAMPLES - 1) as Real))?;
-    let n = ctrl.tick_count(opts.rate)?;
+    study
+        .gait()
+        .check(dt.max(study.gait().duration() / (MAX_CONTROL_SAMPLES - 1) as Real))?;
+    let n = study.samples(opts.rate).map_err(from_study)?;
     if n > MAX_CONTROL_SAMPLES {
         return Err(Error::TooLong {
             samples: n,
             max: MAX_CONTROL_SAMPLES,
         });
     }
-    let mut data = TickData::new();
-    let mut s = Tick::default();
-    let turns = ctrl.gait().turns();
+    let turns = study.gait().turns();
     let mut out = controls_header();
     if turns {
         for c in HEADING_COLUMNS {
@@ -126,8 +119,30 @@ pub fn controls(cfg: &RobotConfig, opts: &ControlsOptions) -> Result<String, Err
         }
     }
     out.push('\n');
-    for k in 0..n {
-        tick(&ctrl, &mut data, ctrl.tick_time(k, opts.rate), &mut s)?;
+    // One row per sample of the study's run loop (the same samples as
+    // `tripod simulate` at this rate).
+    let mut rows = |f: &tripod_study::Frame<'_>| -> Result<(), tripod_study::Error> {
+        row(&mut out, f.tick, turns);
+        Ok(())
+    };
+    study
+        .run(opts.rate, tripod_study::Contacts::Off, &mut [&mut rows])
+        .map_err(from_study)?;
+    Ok(out)
+}
+
+/// A study's error as the export's: a gait or tick failure as before.
+fn from_study(e: tripod_study::Error) -> Error {
+    match e {
+        tripod_study::Error::Gait { cause, .. } => Error::Gait(cause),
+        tripod_study::Error::Sim { cause, .. } => Error::Sim(cause),
+        e => Error::Study(e.message()),
+    }
+}
+
+/// Appends one sample's row.
+fn row(out: &mut String, s: &Tick, turns: bool) {
+    {
         let g = &s.gait;
         let row = [
             g.t,
@@ -145,7 +160,7 @@ pub fn controls(cfg: &RobotConfig, opts: &ControlsOptions) -> Result<String, Err
             }
             out.push_str(&num(*v));
         }
-        for i in 0..3 {
+        for i in 0..LEGS {
             let l = &g.legs[i];
             let tau = s.torques.legs[i].total;
             let f = s.torques.feet[i];
@@ -177,5 +192,4 @@ pub fn controls(cfg: &RobotConfig, opts: &ControlsOptions) -> Result<String, Err
         }
         out.push('\n');
     }
-    Ok(out)
 }

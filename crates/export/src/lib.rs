@@ -69,6 +69,9 @@ pub enum Error {
     /// The planned gait fails its check (names the leg and time).
     #[error(transparent)]
     Gait(#[from] tripod_gait::Error),
+    /// The run failed otherwise (one line: a study error's message).
+    #[error("{0}")]
+    Study(String),
     /// A run longer than the sample cap.
     #[error("the run has {samples} samples (allowed: at most {max})")]
     TooLong {
