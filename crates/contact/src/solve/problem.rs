@@ -1,0 +1,128 @@
+//! The contact problem at one instant and its solution: the feet
+//! ([`Foot`]), the problem ([`ContactProblem`]), the objectives
+//! ([`Objective`]), `min-torque`'s legs ([`LegTorque`]), the safety factor
+//! ([`SafetyFactor`]) and the per-foot results ([`FootResult`],
+//! [`Solution`]) (`docs/stability.md`, section 4).
+
+use crate::{Contact, Matrix2, Real, Vec2, Vec3, Wrench3};
+
+/// At most this many feet.
+pub const MAX_FEET: usize = 3;
+
+/// One foot at one instant.
+///
+/// # Frames
+/// `position` is the contact point on the surface, `{W}` (`z = 0`), m.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Foot {
+    /// Where the foot touches the surface, m.
+    pub position: Vec2,
+    /// What it can hold.
+    pub contact: Contact,
+    /// Whether it is on the surface (a swing foot carries nothing).
+    pub in_contact: bool,
+}
+
+/// The whole robot's contact problem at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactProblem {
+    /// The wrench the feet must supply together, moments about the world
+    /// origin ([`crate::required_wrench`]), N and N m.
+    pub required: Wrench3,
+    /// The feet; index 0 is leg 1.
+    pub feet: [Foot; MAX_FEET],
+    /// The safety factor `S` (finite, >= 1): the holding forces enter the
+    /// limits as `F_s / S`.
+    pub safety_factor: Real,
+}
+
+/// How the required wrench is shared among the feet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum Objective {
+    /// The least squares of the foot wrenches, `sum |f_i|^2 + |m_i|^2 /
+    /// l_i^2` (today's `min-norm` for ideal point feet).
+    #[default]
+    MinNorm,
+    /// The largest safety factor: minimise `t` with the holding forces
+    /// scaled by `t`; the solution carries [`Solution::safety_factor`].
+    MaxMargin,
+    /// The smallest sum of the support legs' squared joint torques, then
+    /// the smallest `min-norm` cost among those (lexicographic): needs each
+    /// leg's Jacobian and torques, so it is solved by [`solve_min_torque`];
+    /// [`solve`] answers [`Error::TorqueData`].
+    ///
+    /// [`solve_min_torque`]: crate::solve_min_torque
+    /// [`solve`]: crate::solve
+    /// [`Error::TorqueData`]: crate::Error::TorqueData
+    MinTorque,
+}
+
+/// What `min-torque` needs of one support leg (`tripod_dynamics::FootInput`'s
+/// data).
+///
+/// # Frames
+/// `jacobian` maps joint rates to the foot's velocity in the axes of the
+/// problem's forces (`{W}`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LegTorque {
+    /// The foot's Jacobian `d foot / d q`, m/rad, columns `[hip, knee]`.
+    pub jacobian: Matrix2,
+    /// The leg's joint torques without the foot's part, N m, `[hip, knee]`.
+    pub torque: [Real; 2],
+}
+
+/// The robot's safety factor `s*`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SafetyFactor {
+    /// The factor by which every foot's holding force can shrink before the
+    /// robot falls.
+    Finite(Real),
+    /// It holds with no holding force at all (`s* > 1e9` is reported so).
+    Unlimited,
+}
+
+/// What one foot carries and how close it is to its limits.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FootResult {
+    /// The surface's force on the foot, N, `{W}`.
+    pub force: Vec3,
+    /// The surface's moment on the foot about its contact point, N m.
+    pub moment: Vec3,
+    /// `f_z`: the surface's push, N (negative: the foot pulls).
+    pub normal: Real,
+    /// `|f_t|`, N.
+    pub tangential: Real,
+    /// `|m_t|`, the moment about in-surface axes, N m.
+    pub tilt: Real,
+    /// `|m_z|`, N m.
+    pub twist: Real,
+    /// The smallest holding force that keeps this foot's limits at the
+    /// problem's safety factor: `S max(0, -f_z, |f_t|/mu - f_z, |m_t|/rho -
+    /// f_z, |m_z|/kappa - f_z)`, N (the terms of absent limits left out).
+    pub required_holding: Real,
+    /// `mu N - |f_t|`, N, with `N = f_z + F_s / S`; `None` without a slip
+    /// limit (or off the surface).
+    pub slip_margin: Option<Real>,
+    /// `rho N - |m_t|`, N m; `None` without a tilt capacity.
+    pub tilt_margin: Option<Real>,
+}
+
+/// The distribution of the required wrench among the feet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution {
+    /// Per foot; zero for feet off the surface.
+    pub feet: [FootResult; MAX_FEET],
+    /// The required wrench minus what the feet supply (about the origin):
+    /// round-off.
+    pub residual: Wrench3,
+    /// With exactly two feet on the surface: the required wrench's moment
+    /// about the support line (`u . M(p_a)`, `u` from the lower-index foot
+    /// to the other), N m.
+    pub line_moment: Option<Real>,
+    /// `s*`, under [`Objective::MaxMargin`] only.
+    pub safety_factor: Option<SafetyFactor>,
+    /// Whether a limit was active (the barrier path ran); `false` when the
+    /// closed form met every limit.
+    pub iterative: bool,
+}
