@@ -751,15 +751,17 @@ fn point_feet_with_a_load_transfer_tip_when_the_third_foot_lifts() {
             k + 1
         );
     }
-    // The three-foot samples of the transfers (0, 0.01, ..., 0.19 s of each
-    // stage, 60 of 601 at check's 100 Hz) hold.
+    // The three-foot samples of the transfers (0, 0.001, ..., 0.199 s of
+    // each stage, 600 of 6001 at check's 1 kHz, the rate of `simulate`)
+    // hold.
     let (samples, falling) = (
         s["samples"].as_u64().unwrap(),
         s["falling_samples"].as_u64().unwrap(),
     );
+    assert_eq!(samples, 6001);
     assert_eq!(
         samples - falling,
-        60,
+        600,
         "{samples} samples, {falling} falling"
     );
 }

@@ -44,6 +44,7 @@
 //! and an optimisation's population in parallel).
 
 mod check;
+pub mod describe;
 mod error;
 pub mod fastest;
 pub mod motors;

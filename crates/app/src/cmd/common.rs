@@ -2,12 +2,11 @@
 //! mode overrides, loading a config, and the start pose's kinematics.
 
 use crate::AppError;
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use tripod_config::RobotConfig;
 use tripod_dynamics::{ReactionRule, TorqueModel};
 use tripod_gait::GaitMode;
-use tripod_geometry::Named;
+use tripod_geometry::{LEGS, Named};
 use tripod_kinematics::{Branch, JointAngles};
 
 /// How a command prints its answer.
@@ -119,39 +118,9 @@ pub(crate) fn pair(
     }
 }
 
-/// The error of a kinematic query on `cfg`.
-pub(crate) fn kin_err(cfg: &RobotConfig) -> impl Fn(tripod_kinematics::Error) -> AppError + '_ {
-    move |cause| {
-        AppError::Study(tripod_study::Error::Kinematics {
-            config: cfg.source.clone(),
-            cause,
-        })
-    }
+/// The start pose's joint angles and branches ([`tripod_study::describe::start_pose`]).
+pub(crate) fn start_pose(cfg: &RobotConfig) -> Result<([JointAngles; LEGS], [Branch; LEGS]), AppError> {
+    Ok(tripod_study::describe::start_pose(cfg)?)
 }
 
-/// The start pose's joint angles and branches.
-pub(crate) fn start_pose(cfg: &RobotConfig) -> Result<([JointAngles; 3], [Branch; 3]), AppError> {
-    let mut q = [[0.0; 2]; 3];
-    let mut b = [Branch::Positive; 3];
-    for i in 0..3 {
-        let rel = cfg.start.feet[i] - cfg.start.body.xy();
-        b[i] = cfg
-            .robot
-            .select_branch(i, rel, cfg.start.branches[i])
-            .map_err(kin_err(cfg))?;
-        q[i] = cfg.robot.solve(i, rel, b[i]).map_err(kin_err(cfg))?;
-    }
-    Ok((q, b))
-}
-
-/// Joint angles (radians) as the text outputs print them, in degrees.
-pub(crate) fn deg(q: JointAngles) -> String {
-    let mut s = String::new();
-    let _ = write!(
-        s,
-        "theta2 = {:9.4} deg, theta3 = {:9.4} deg",
-        tripod_config::fmt::Nz(q[0].to_degrees()),
-        tripod_config::fmt::Nz(q[1].to_degrees())
-    );
-    s
-}
+pub(crate) use tripod_study::describe::deg;
