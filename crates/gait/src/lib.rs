@@ -29,17 +29,45 @@
 //! caller-owned [`GaitSample`] and allocates nothing.
 //!
 //! # Example
+//! The paper's robot (the numbers of `configs/hazra-hui.toml`, which
+//! tripod-config loads into these same types), one cycle:
 //! ```
-//! use tripod_gait::{Gait, GaitSample};
-//! let cfg = tripod_config::paper_robot();
-//! let gait = Gait::new(&cfg.robot, &cfg.gait, &cfg.start, 1).unwrap();
+//! use tripod_gait::{Gait, GaitMode, GaitParams, GaitSample, Start, Vec2, Vec3};
+//! use tripod_kinematics::{BranchChoice, JointLimit, Leg, LegParams, Robot, WorkspaceRule};
+//! let deg = |d: f64| d.to_radians();
+//! let limits = [
+//!     JointLimit { min: deg(-90.0), max: deg(90.0) },
+//!     JointLimit { min: deg(-170.0), max: deg(170.0) },
+//! ];
+//! let legs = std::array::from_fn(|i| {
+//!     let mount = deg([30.0, 150.0, 270.0][i]);
+//!     let hip_offset = 0.12 / (2.0 * 3f64.sqrt()); // a / (2 sqrt 3)
+//!     Leg::new(LegParams { id: i + 1, mount, hip_offset, l1: 0.04, l2: 0.06, height: 0.05, limits })
+//!         .unwrap()
+//! });
+//! let rule = WorkspaceRule { clearance: 0.002, singularity_margin: deg(5.0) };
+//! let robot = Robot::new(legs, rule).unwrap();
+//! let start = Start {
+//!     body: Vec3::new(0.0, 0.0, 0.05),
+//!     feet: [Vec2::new(0.09, 0.05), Vec2::new(-0.09, 0.05), Vec2::new(0.01, -0.11)],
+//!     branches: [BranchChoice::Auto; 3],
+//! };
+//! let params = GaitParams {
+//!     mode: GaitMode::FixedFeet,
+//!     stroke: 0.03,
+//!     cycle_time: 6.0,
+//!     swing_order: [0, 1, 2],
+//!     blend_k: 1.05,
+//!     direction: Vec2::new(0.0, 1.0),
+//!     path: None,
+//!     transfer_time: 0.0,
+//! };
+//! let gait = Gait::new(&robot, &params, &start, 1).unwrap();
 //! let mut s = GaitSample::default();
 //! gait.sample(2.0, &mut s).unwrap(); // the end of stage 1: leg 1 has stepped
 //! assert!((s.legs[0].foot_world.y - (0.05 + 0.03)).abs() < 1e-12);
 //! assert!((s.body.y - 0.01).abs() < 1e-15);
 //! ```
-//! (`tripod_config` is a dev-dependency only: the config crate builds on this
-//! one, not the other way round.)
 
 use tripod_geometry::perp;
 pub use tripod_geometry::{Named, Real, Vec2, Vec3};

@@ -1,14 +1,15 @@
 //! Integration tests of the gait: Table 2, fixed feet, continuity, slide,
 //! analytic rates against finite differences, and the motion checks.
 
+mod paper;
 mod paths;
 
+use paper::{Paper, paper_robot};
 use proptest::prelude::*;
-use tripod_config::{RobotConfig, paper_robot};
 use tripod_gait::{Error, Gait, GaitMode, GaitSample, Phase};
 use tripod_geometry::{Real, Vec2};
 
-fn gait(cfg: &RobotConfig, mode: GaitMode, cycles: usize) -> Gait {
+fn gait(cfg: &Paper, mode: GaitMode, cycles: usize) -> Gait {
     let mut p = cfg.gait.clone();
     p.mode = mode;
     Gait::new(&cfg.robot, &p, &cfg.start, cycles).expect("feasible gait")
@@ -21,7 +22,7 @@ fn sample(g: &Gait, t: Real) -> GaitSample {
 }
 
 /// Table 2 of the paper, written out: the CG and the feet at k = 0, 1/3, 2/3, 1.
-fn table2(cfg: &RobotConfig, k: usize) -> (Vec2, [Vec2; 3]) {
+fn table2(cfg: &Paper, k: usize) -> (Vec2, [Vec2; 3]) {
     let dy = cfg.gait.stroke;
     let c = cfg.start.body.xy() + Vec2::new(0.0, dy * k as Real / 3.0);
     let f = cfg.start.feet;

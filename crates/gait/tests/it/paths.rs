@@ -1,14 +1,11 @@
 //! Paths, headings and footholds (issue 12).
 
+use crate::paper::{self, Paper, paper_robot, with_plan};
 use std::f64::consts::FRAC_PI_2;
-use tripod_config::{RobotConfig, paper_robot, parse};
 use tripod_gait::{
-    Along, Error, Footholds, Gait, GaitMode, GaitSample, Heading, Path, PathPlan, Phase, Side,
+    Along, Error, Footholds, Gait, GaitMode, GaitSample, Heading, Path, Phase, Side,
 };
 use tripod_geometry::{Real, Vec2};
-
-const ARC90: &str = include_str!("../../../../configs/hazra-hui-arc90.toml");
-const DIAGONAL: &str = include_str!("../../../../configs/hazra-hui-diagonal.toml");
 
 fn sample(g: &Gait, t: Real) -> GaitSample {
     let mut s = GaitSample::default();
@@ -16,18 +13,7 @@ fn sample(g: &Gait, t: Real) -> GaitSample {
     s
 }
 
-fn with_plan(cfg: &RobotConfig, path: Path, heading: Heading, footholds: Footholds) -> RobotConfig {
-    let mut c = cfg.clone();
-    c.gait.direction = path.start_direction();
-    c.gait.path = Some(PathPlan {
-        path,
-        heading,
-        footholds,
-    });
-    c
-}
-
-fn plan(cfg: &RobotConfig, cycles: usize) -> Gait {
+fn plan(cfg: &Paper, cycles: usize) -> Gait {
     Gait::new(&cfg.robot, &cfg.gait, &cfg.start, cycles).expect("feasible gait")
 }
 
@@ -36,11 +22,7 @@ fn plan(cfg: &RobotConfig, cycles: usize) -> Gait {
 #[test]
 fn an_explicit_straight_path_is_todays_gait() {
     let cfg = paper_robot();
-    let text = format!(
-        "{}\n[path]\nkind = \"line\"\ndirection = [0.0, 1.0]\nlength = 0.09\n",
-        tripod_config::PAPER_ROBOT_TOML
-    );
-    let explicit = parse("line.toml", &text).unwrap();
+    let explicit = paper::explicit_line();
     assert!(explicit.gait.path.is_some());
     for mode in [GaitMode::FixedFeet, GaitMode::Paper] {
         let (mut a, mut b) = (cfg.gait.clone(), explicit.gait.clone());
@@ -108,14 +90,8 @@ fn an_arc_of_very_large_radius_approaches_the_straight_result() {
 /// along the 90-degree arc and a spline.
 #[test]
 fn heading_and_joint_rates_match_finite_differences_on_a_turning_path() {
-    let arc = parse("arc90.toml", ARC90).unwrap();
-    let spline = {
-        let t = ARC90.replace(
-            "kind = \"arc\"\n# Leaves the start's CG along +y (default: gait.direction).\ndirection = [0.0, 1.0]\nradius = 0.190985931710274   # 0.6 / pi: the quarter circle is 0.3 m long\nsweep_deg = 90.0\nturn = \"left\"",
-            "kind = \"spline\"\npoints = [[-0.02, 0.06], [-0.03, 0.12]]",
-        );
-        parse("spline.toml", &t).unwrap()
-    };
+    let arc = paper::arc90();
+    let spline = paper::spline();
     for (name, cfg, cycles) in [("arc", &arc, 10), ("spline", &spline, 3)] {
         let g = plan(cfg, cycles);
         assert!(g.turns());
@@ -198,8 +174,7 @@ fn heading_and_joint_rates_match_finite_differences_on_a_turning_path() {
 /// the foot is in support (every 1 ms), and the support feet stay on it.
 #[test]
 fn every_chosen_foothold_is_inside_its_workspace_for_its_whole_support_period() {
-    for (name, text) in [("arc90", ARC90), ("diagonal", DIAGONAL)] {
-        let cfg = parse(name, text).unwrap();
+    for (name, cfg) in [("arc90", paper::arc90()), ("diagonal", paper::diagonal())] {
         let cycles = Gait::planned_cycles(&cfg.gait);
         assert_eq!(cycles, 10, "{name}");
         let g = plan(&cfg, cycles);
@@ -244,7 +219,7 @@ fn every_chosen_foothold_is_inside_its_workspace_for_its_whole_support_period() 
 /// recomputed here from the gait's own samples (support and swing).
 #[test]
 fn a_chosen_foothold_beats_every_point_of_a_fine_grid_over_its_disc() {
-    let cfg = parse("arc90", ARC90).unwrap();
+    let cfg = paper::arc90();
     let g = plan(&cfg, 2);
     let r = g.robot();
     let stage = g.stage_time();

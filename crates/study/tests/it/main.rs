@@ -1,1 +1,3 @@
 //! Integration tests of tripod-study.
+
+mod gait_fixture;
