@@ -38,8 +38,10 @@
 //!
 //! # Dependencies
 //! Only `thiserror` (the error type) and `tripod-geometry` (for `Real`, the
-//! scalar every tripod crate speaks). The tests use `tripod-config` and
-//! `tripod-sim` (dev-dependencies only) to check the paper's robot.
+//! scalar every tripod crate speaks). The check of the paper's robot with
+//! SG90s, which needs `tripod-config` and `tripod-sim`, is a test of
+//! `tripod-study` (`crates/study/tests/it/motor_paper.rs`): a crate's
+//! dev-dependencies point down the graph as its dependencies do.
 
 mod fastest;
 mod load;

@@ -1,3 +1,4 @@
 //! Integration tests of tripod-study.
 
 mod gait_fixture;
+mod motor_paper;

@@ -1,6 +1,7 @@
 //! The paper's robot with TowerPro SG90 servos on every joint: the motor
 //! check of the config's 6 s cycle, and the fastest cycle every SG90 can
-//! follow (through tripod-sim's public API; dev-dependencies only).
+//! follow (tripod-motor through tripod-sim's runs of tripod-config's robot;
+//! moved here from tripod-motor's tests, which cannot see config or sim).
 
 use tripod_motor::{Motor, MotorReport, SearchOptions, Verdict, fastest_cycle};
 use tripod_sim::{Controller, Tick, TickData, tick};
