@@ -10,7 +10,9 @@
 //! the same motion is replayed and the whole mass is taken at the CG with
 //! the CG's acceleration.
 //!
-//! Run: `cargo run -p tripod-contact --example paper_robot`
+//! Run: `cargo run -p tripod-study --example paper_contact` (tripod-contact's
+//! `examples/paper_robot.rs` once; it needs tripod-config and tripod-sim,
+//! which tripod-contact cannot see).
 
 use tripod_contact::{
     Contact, ContactProblem, Error, Foot, Holding, Objective, Real, SafetyFactor, SuctionCup, Vec2,
