@@ -5,7 +5,9 @@
 //! margin, at the stage boundaries and every 1 ms between them) and to a
 //! TowerPro SG90 on every joint (envelope and RMS, docs/motors.md).
 //!
-//! Run: `cargo run -p tripod-optimize --example paper_hip [SEED]`.
+//! Run: `cargo run -p tripod-study --example paper_hip [SEED]` (tripod-optimize's
+//! example once; it needs tripod-config, tripod-sim and tripod-motor, which
+//! tripod-optimize cannot see).
 
 use std::time::Instant;
 use tripod_config::RobotConfig;
