@@ -57,7 +57,7 @@ pub use cmd::fastest::FastestArgs;
 pub use cmd::fk::{FkArgs, FkJson, FkLegJson};
 pub use cmd::ik::IkArgs;
 pub use cmd::init::InitArgs;
-pub use cmd::optimize::{OptimizeArgs, OptimizeJson};
+pub use cmd::optimize::OptimizeArgs;
 pub use cmd::plot::PlotArgs;
 pub use cmd::report::ReportArgs;
 pub use cmd::simulate::{SimulateArgs, run_files};
@@ -65,6 +65,7 @@ pub use cmd::sweep::SweepArgs;
 pub use error::{AppError, exit};
 pub use tripod_export::{DEFAULT_EFFORT, DEFAULT_VELOCITY};
 pub use tripod_study::Fastest as FastestJson;
+pub use tripod_study::optimize::OptimizeJson;
 pub use tripod_study::sweep::{MAX_COMBINATIONS, MAX_SWEEP_SAMPLES};
 pub use tripod_study::{MAX_SAMPLES, SimOptions, Summary, columns, contact_problem, contact_solve};
 

@@ -244,11 +244,9 @@ pub fn describe<'a>(
     let (q, b) = start_pose(cfg)?;
     // A [path] is checked over all the cycles it holds (docs/gait.md "Paths").
     let cycles = Gait::planned_cycles(&cfg.gait);
-    let gait = Gait::new(r, &cfg.gait, &cfg.start, cycles).map_err(|cause| {
-        Error::Gait {
-            config: cfg.source.clone(),
-            cause,
-        }
+    let gait = Gait::new(r, &cfg.gait, &cfg.start, cycles).map_err(|cause| Error::Gait {
+        config: cfg.source.clone(),
+        cause,
     })?;
     // Every pose at the check's rate (1 kHz, unless that is more than
     // MAX_SAMPLES poses: a check must end), then one run at that rate with

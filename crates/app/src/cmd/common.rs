@@ -119,7 +119,9 @@ pub(crate) fn pair(
 }
 
 /// The start pose's joint angles and branches ([`tripod_study::describe::start_pose`]).
-pub(crate) fn start_pose(cfg: &RobotConfig) -> Result<([JointAngles; LEGS], [Branch; LEGS]), AppError> {
+pub(crate) fn start_pose(
+    cfg: &RobotConfig,
+) -> Result<([JointAngles; LEGS], [Branch; LEGS]), AppError> {
     Ok(tripod_study::describe::start_pose(cfg)?)
 }
 

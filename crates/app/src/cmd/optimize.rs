@@ -11,10 +11,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tripod_config::edit::Document;
 use tripod_geometry::Real;
-use tripod_optimize::{Infeasible, Options, Point, Problem, minimize};
 use tripod_study::optimize::{
-    MAX_CHOICE_COMBINATIONS, Metrics, Objective, Row, Vary, check_keys, edit_reason, edits,
-    evaluate, option_text, render_rows, rows,
+    MAX_CHOICE_COMBINATIONS, Metrics, Objective, Optimised, OptimizeJson, Search, Vary, check_keys,
+    render_rows,
 };
 
 /// The arguments of `tripod optimize`.
@@ -60,69 +59,6 @@ pub struct OptimizeArgs {
     /// Format of the comparison on stdout.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
-}
-
-/// A varied number in `tripod.optimize.v1`.
-#[derive(Debug, serde::Serialize)]
-pub struct VariableJson {
-    /// The key.
-    pub key: String,
-    /// Lower bound.
-    pub lower: Real,
-    /// Upper bound.
-    pub upper: Real,
-    /// The config's value (`null` when the key is absent).
-    pub before: Option<Real>,
-    /// The search's start.
-    pub start: Real,
-    /// The optimum.
-    pub after: Real,
-}
-
-/// A varied choice in `tripod.optimize.v1`.
-#[derive(Debug, serde::Serialize)]
-pub struct ChoiceJson {
-    /// The key.
-    pub key: String,
-    /// The options.
-    pub options: Vec<String>,
-    /// The config's value (`null` when absent or not text).
-    pub before: Option<String>,
-    /// The optimum's option.
-    pub after: String,
-}
-
-/// `tripod optimize --format json` (schema `tripod.optimize.v1`).
-#[derive(Debug, serde::Serialize)]
-pub struct OptimizeJson {
-    /// `"tripod.optimize.v1"`.
-    pub schema: &'static str,
-    /// The config's source.
-    pub source: String,
-    /// The objective, as given.
-    pub objective: String,
-    /// The seed.
-    pub seed: u64,
-    /// Evaluations per combination of choices.
-    pub budget: usize,
-    /// Evaluations made.
-    pub evaluations: usize,
-    /// How many of them were infeasible.
-    pub infeasible: usize,
-    /// The varied numbers.
-    pub variables: Vec<VariableJson>,
-    /// The varied choices.
-    pub choices: Vec<ChoiceJson>,
-    /// Whether the config as given passes every check.
-    pub before_feasible: bool,
-    /// Why not, when it does not.
-    pub before_reason: Option<String>,
-    /// Whether the config as given scored best (it is then written as it is).
-    pub kept_original: bool,
-    /// The before/after table.
-    pub rows: Vec<Row>,
-    /// The files written, in the output folder.
-    pub files: Vec<String>,
 }
 
 /// The files of an optimisation's output folder.
@@ -230,29 +166,7 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
     check_keys(&doc, &vary, vary_context)?;
 
     // The problem: ranges in order, then choices.
-    let mut problem = Problem::new();
-    let mut starts = Vec::new();
-    for (k, v) in vary.iter().enumerate() {
-        match v {
-            Vary::Range { key, lower, upper } => {
-                let before = doc.number_at(key);
-                let start = before
-                    .unwrap_or(0.5 * (lower + upper))
-                    .clamp(*lower, *upper);
-                starts.push((before, start));
-                problem = problem
-                    .variable_from(key.as_str(), *lower, *upper, start)
-                    .map_err(|e| vary_context(k, arg("--vary", e.to_string())))?;
-            }
-            Vary::Choice { key, options } => {
-                let names: Vec<String> = options.iter().map(option_text).collect();
-                let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-                problem = problem
-                    .choice(key.as_str(), &refs)
-                    .map_err(|e| vary_context(k, arg("--vary", e.to_string())))?;
-            }
-        }
-    }
+    let (problem, starts) = tripod_study::optimize::problem(&doc, &vary, vary_context)?;
     if problem.combinations() > MAX_CHOICE_COMBINATIONS {
         let e = arg(
             "--vary",
@@ -270,16 +184,6 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
     // Fail on an unusable output folder before the work.
     let folder = RunFolder::open(&args.out, &FILES)?;
 
-    let before = evaluate(base);
-    let score = |p: &Point<'_>| -> Result<f64, Infeasible> {
-        if crate::output::signalled().is_some() {
-            return Err(Infeasible::new("interrupted", 100.0));
-        }
-        let cfg = doc
-            .with_values(&edits(&vary, p.x, p.choices))
-            .map_err(|e| Infeasible::new(edit_reason(&e), 30.0))?;
-        evaluate(&cfg).map(|m| objective.value(&m))
-    };
     let total = budget * problem.combinations();
     let target = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressDrawTarget::hidden()
@@ -292,133 +196,43 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
     {
         bar.set_style(style);
     }
-    let options = Options {
+    let search = Search {
+        doc: &doc,
+        vary: &vary,
+        objective: &objective,
         seed,
-        max_evaluations: budget,
-        tolerance: 1e-9,
-        ..Options::default()
+        budget,
+        bounds: if args.vary.is_empty() {
+            "optimize.vary"
+        } else {
+            "--vary"
+        },
+        files: &FILES,
     };
-    let solved = minimize(&problem, score, &options, |p| {
-        bar.set_position(p.evaluations.min(total) as u64);
-        if let Some(b) = p.best {
-            bar.set_message(format!("best {b:.6e}"));
-        }
-    });
+    let found = tripod_study::optimize::search(
+        &search,
+        &problem,
+        &starts,
+        &|| crate::output::signalled().is_some(),
+        |p| {
+            bar.set_position(p.evaluations.min(total) as u64);
+            if let Some(b) = p.best {
+                bar.set_message(format!("best {b:.6e}"));
+            }
+        },
+    );
     bar.finish_and_clear();
     if let Some(signal) = crate::output::signalled() {
         return Err(AppError::Files(tripod_files::Error::Interrupted { signal }));
     }
-    let solution = solved.map_err(|e| {
-        AppError::Study(tripod_study::Error::NoFeasibleDesign {
-            config: base.source.clone(),
-            message: format!(
-                "within the bounds of {}: {e}",
-                if args.vary.is_empty() {
-                    "optimize.vary"
-                } else {
-                    "--vary"
-                }
-            ),
-        })
-    })?;
-
-    // The optimised config: the original text edited, comments kept, its
-    // numbers rounded to 6 significant digits where that stays feasible
-    // (then 9, 12, exact); it is checked again from that text.
-    let mut found = None;
-    let mut last_reason = String::new();
-    for digits in [6, 9, 12, 17] {
-        let x: Vec<Real> = solution
-            .x
-            .iter()
-            .zip(&problem.variables)
-            .map(|(x, v)| round_sig(*x, digits).clamp(v.lower, v.upper))
-            .collect();
-        let e = edits(&vary, &x, &solution.choices);
-        match doc.edited_text(&e) {
-            Ok((text, cfg)) => match evaluate(&cfg) {
-                Ok(m) => {
-                    found = Some((x, text, cfg, m));
-                    break;
-                }
-                Err(inf) => last_reason = inf.reason,
-            },
-            Err(e) => last_reason = edit_reason(&e),
-        }
-    }
-    let Some((mut x_after, mut text, mut cfg_after, mut after)) = found else {
-        return Err(AppError::Study(tripod_study::Error::Argument {
-            arg: "--vary",
-            message: format!(
-                "the optimum fails a check when read back from its TOML (a bug): {last_reason}"
-            ),
-        }));
-    };
+    let Optimised {
+        report,
+        text,
+        after: mut cfg_after,
+        before,
+    } = found?;
     // The optimised config is named by the file it is written to.
     cfg_after.source = args.out.join(FILES[0]).display().to_string();
-    let mut choices_after = solution.choices.clone();
-    // Never worse than the config as given: if that scores better (a small
-    // budget), it is the answer, unedited.
-    let base_options = base_choices(&doc, &vary);
-    let kept = match (&before, base_options) {
-        (Ok(b), Some(k)) if objective.value(b) <= objective.value(&after) => {
-            x_after = starts.iter().map(|s| s.1).collect();
-            text = doc.text().to_string();
-            cfg_after = base.clone();
-            after = b.clone();
-            choices_after = k;
-            true
-        }
-        _ => false,
-    };
-    let table = rows(&objective, before.as_ref().ok(), &after);
-
-    let mut variables = Vec::new();
-    let mut choices = Vec::new();
-    let (mut i, mut c) = (0, 0);
-    for v in &vary {
-        match v {
-            Vary::Range { key, lower, upper } => {
-                variables.push(VariableJson {
-                    key: key.to_string(),
-                    lower: *lower,
-                    upper: *upper,
-                    before: starts[i].0,
-                    start: starts[i].1,
-                    after: x_after[i],
-                });
-                i += 1;
-            }
-            Vary::Choice { key, options } => {
-                choices.push(ChoiceJson {
-                    key: key.to_string(),
-                    options: options.iter().map(option_text).collect(),
-                    before: doc
-                        .text_at(key)
-                        .map(str::to_string)
-                        .or_else(|| doc.number_at(key).map(num)),
-                    after: option_text(&options[choices_after[c]]),
-                });
-                c += 1;
-            }
-        }
-    }
-    let report = OptimizeJson {
-        schema: "tripod.optimize.v1",
-        source: base.source.clone(),
-        objective: objective.describe(),
-        seed,
-        budget,
-        evaluations: solution.evaluations,
-        infeasible: solution.infeasible,
-        variables,
-        choices,
-        before_feasible: before.is_ok(),
-        before_reason: before.as_ref().err().map(|e| e.reason.clone()),
-        kept_original: kept,
-        rows: table,
-        files: FILES.iter().map(|s| s.to_string()).collect(),
-    };
 
     (|| {
         let dir = folder.staging();
@@ -434,31 +248,6 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
         Format::Json => json(&report),
         Format::Text => Ok(render(&report, &args.out, started.elapsed().as_secs_f64())),
     }
-}
-
-/// `x` rounded to `digits` significant digits (17: unchanged).
-fn round_sig(x: Real, digits: usize) -> Real {
-    if digits >= 17 {
-        return x;
-    }
-    format!("{x:.*e}", digits - 1).parse().unwrap_or(x)
-}
-
-/// The option index of each choice in the config as given, when every
-/// choice's current value is one of its options.
-fn base_choices(doc: &Document, vary: &[Vary]) -> Option<Vec<usize>> {
-    vary.iter()
-        .filter_map(|v| match v {
-            Vary::Choice { key, options } => Some((key, options)),
-            Vary::Range { .. } => None,
-        })
-        .map(|(key, options)| {
-            options.iter().position(|o| match o {
-                tripod_config::edit::EditValue::Number(x) => doc.number_at(key) == Some(*x),
-                tripod_config::edit::EditValue::Text(t) => doc.text_at(key) == Some(t.as_str()),
-            })
-        })
-        .collect()
 }
 
 /// A run of `cfg` for its Figure 3 (one cycle, at most 20000 samples).
