@@ -974,3 +974,62 @@ fn the_per_sample_json_is_the_csvs_stability_group() {
     assert!(dir.join("point/simulation.csv").exists());
     assert!(!dir.join("point/stability.jsonl").exists());
 }
+
+/// `tripod check` and `tripod simulate` drive the same run loop (issue
+/// 21): for the same config and rate they report the same smallest safety
+/// factor at the same instant, to the bit, and `check` at `--rate 100`
+/// samples what `simulate --rate 100` does (601 samples).
+#[test]
+fn check_and_simulate_agree_on_the_smallest_safety_factor() {
+    let dir = tempdir("stab-check-sim");
+    let cfg = cups_config();
+    for rate in ["1000", "100"] {
+        let o = tripod(
+            &dir,
+            &[
+                "check",
+                cfg.to_str().unwrap(),
+                "--rate",
+                rate,
+                "--format",
+                "json",
+            ],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let c = json(&o)["stability"].clone();
+        let out = dir.join(format!("run-{rate}"));
+        let o = tripod(
+            &dir,
+            &[
+                "simulate",
+                cfg.to_str().unwrap(),
+                "--rate",
+                rate,
+                "--no-plots",
+                "--format",
+                "json",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let s = json(&o)["stability"].clone();
+        assert_eq!(c["samples"], s["samples"], "rate {rate}");
+        let (cv, ct) = (
+            c["min_safety_factor"].as_f64().unwrap(),
+            c["min_safety_factor_time_s"].as_f64().unwrap(),
+        );
+        let (sv, st) = (
+            s["min_safety_factor"]["value"].as_f64().unwrap(),
+            s["min_safety_factor"]["time_s"].as_f64().unwrap(),
+        );
+        assert_eq!(
+            (cv.to_bits(), ct.to_bits()),
+            (sv.to_bits(), st.to_bits()),
+            "rate {rate}: check {cv} at {ct} s, simulate {sv} at {st} s"
+        );
+        if rate == "100" {
+            assert_eq!(c["samples"].as_u64(), Some(601));
+        }
+    }
+}
