@@ -1,8 +1,11 @@
 //! Tests of tripod-optimize: reproducibility, feasibility of the result, and
 //! problems with a known optimum (inside, on a bound, behind an infeasible
-//! region, a 1-D problem against a fine grid, discrete choices).
+//! region, a 1-D problem against a fine grid, discrete choices); and, in
+//! `duplicates`, the duplicated crates its dependencies bring.
 
 use tripod_optimize::{Error, Infeasible, Options, Point, Problem, Solution, minimize};
+
+mod duplicates;
 
 fn square(lo: f64, hi: f64) -> Problem {
     Problem::new()
