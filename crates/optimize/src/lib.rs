@@ -39,17 +39,20 @@
 //! search distribution, not a certificate of optimality (docs/optimization.md).
 //!
 //! # Why CMA-ES (cmaes 0.2) and not argmin 0.11
-//! Both were read (docs.rs and the sources). `argmin` is the better-kept
-//! project (an organisation, regular releases), but of its derivative-free
-//! solvers Nelder-Mead has no bounds and evaluates one point at a time, and
-//! particle swarm has bounds (it clamps) and parallel evaluation (`rayon`
-//! feature) but converges slowly and imprecisely on smooth problems; both
-//! take a seeded RNG. `cmaes` 0.2 (one maintainer; 0.2.2 is the current release)
-//! implements CMA-ES, the standard derivative-free method for smooth
-//! problems of a few to a hundred variables: invariant to scaling and
-//! rotation of the variables, fast to converge to high precision, seeded
-//! (`seed`), with parallel population evaluation (`next_parallel`, rayon)
-//! and per-generation stepping (`next`), which drives the progress callback.
+//! Both were read (docs.rs and the sources) and run on this crate's tests
+//! (docs/optimization.md, "Why a second nalgebra"). `argmin` is the
+//! better-kept project (an organisation, regular releases), but of its
+//! derivative-free solvers Nelder-Mead has no bounds, no seed and evaluates
+//! one point at a time (precise on a smooth problem, it stays in the basin it
+//! starts in), and particle swarm has bounds (it clamps), a seeded RNG and
+//! parallel evaluation (`rayon` feature) but converges slowly and
+//! imprecisely on smooth problems. `cmaes` 0.2 (one maintainer; 0.2.2, of
+//! December 2024, is the current release) implements CMA-ES, the standard
+//! derivative-free method for smooth problems of a few to a hundred
+//! variables: invariant to scaling and rotation of the variables, fast to
+//! converge to high precision, seeded (`seed`), with parallel population
+//! evaluation (`next_parallel`, rayon) and per-generation stepping (`next`),
+//! which drives the progress callback.
 //! It has no bounds and no constraints: the reflection and the death penalty
 //! above add them. Its default `plotters` feature is turned off.
 //!
@@ -69,7 +72,13 @@
 //!
 //! # Dependencies
 //! `cmaes` (above; it brings its own nalgebra 0.33, rand 0.8 and rayon) and
-//! `thiserror`.
+//! `thiserror`. That nalgebra 0.33 is a second copy beside the workspace's
+//! 0.35: no optimiser on crates.io does what `cmaes` does on 0.35 or without
+//! nalgebra. `cmaes` with what it brings costs about 44 s of CPU in a clean
+//! release build of `tripod` (about half of it the nalgebra copy) and 231 kB
+//! of its stripped binary (docs/optimization.md, "Why a second nalgebra").
+//! The test `duplicates` (tests/it/duplicates.rs) fails when the duplicates
+//! this crate brings change.
 
 use cmaes::{CMAESOptions, DVector};
 use std::sync::Mutex;
