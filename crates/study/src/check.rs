@@ -13,10 +13,14 @@ use tripod_sim::Stats;
 /// What a check found.
 #[derive(Debug, Clone)]
 pub struct Checked {
-    /// The rate of the poses checked and of the run, Hz: the rate asked
-    /// for, or less when the motion would take more than
-    /// [`crate::MAX_SAMPLES`] poses ([`crate::check_step`]).
+    /// The rate of the run (the contact analysis and the motors), Hz: the
+    /// rate asked for, the samples `simulate` takes at it; less when that
+    /// would be more than [`crate::MAX_SAMPLES`] samples.
     pub rate: Real,
+    /// The rate of the poses checked, Hz: 1 kHz, or the rate asked for if
+    /// finer, but never more than [`crate::MAX_SAMPLES`] poses
+    /// ([`crate::check_step`]).
+    pub pose_rate: Real,
     /// Poses checked against the workspace rule.
     pub poses: usize,
     /// Cycles run ([`Study::checked`]).
@@ -34,8 +38,9 @@ pub struct Checked {
     pub motors: Option<MotorReport>,
 }
 
-/// Checks `cfg` over its checked cycles at `rate` Hz: every pose, then
-/// one run with the contact analysis (a fall is an error unless
+/// Checks `cfg` over its checked cycles: every pose at
+/// [`crate::check_step`] (1 kHz, or `rate` if finer), then one run at
+/// `rate` Hz (the samples of `simulate --rate`) with the contact analysis (a fall is an error unless
 /// `allow_falls`) and the motor envelope; with `alone`, each foot's
 /// smallest holding force alone is searched too.
 ///
@@ -51,15 +56,24 @@ pub fn check(
 ) -> Result<Checked, Error> {
     crate::check_options(rate, 1)?;
     let study = Study::checked(cfg)?;
-    let dt = crate::check_step(study.gait().duration(), rate);
-    let rate = 1.0 / dt;
+    let duration = study.gait().duration();
+    let dt = crate::check_step(duration, rate);
     let poses = study.gait().check(dt).map_err(gait_err(cfg))?;
+    // The run at the rate asked for (as `simulate` samples it), unless that
+    // is more samples than a run may take: then at the poses' rate.
+    let run_rate = if duration * rate < (crate::MAX_SAMPLES - 1) as Real {
+        rate
+    } else {
+        1.0 / dt
+    };
     let contacts = if allow_falls {
         Contacts::Mark
     } else {
         Contacts::Stop
     };
-    run_checks(&study, rate, poses, contacts, alone)
+    let mut checked = run_checks(&study, run_rate, poses, contacts, alone)?;
+    checked.pose_rate = 1.0 / dt;
+    Ok(checked)
 }
 
 /// The run of [`check`] on a planned and pose-checked `study`.
@@ -89,6 +103,7 @@ pub(crate) fn run_checks(
     Ok(Checked {
         first_fall,
         rate,
+        pose_rate: rate,
         poses,
         cycles: study.cycles(),
         samples: ran.samples,

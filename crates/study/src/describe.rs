@@ -316,7 +316,7 @@ pub fn describe<'a>(
             singularity_margin_deg: r.workspace_rule().singularity_margin.to_degrees(),
         },
         gait_check: GaitCheckJson {
-            rate_hz: checked.rate,
+            rate_hz: checked.pose_rate,
             poses: n,
             feasible: true,
         },

@@ -239,7 +239,7 @@ pub fn evaluate(cfg: &RobotConfig) -> Result<Metrics, Infeasible> {
 /// A varied key: a continuous range or a list of choices.
 #[derive(Debug, Clone)]
 pub enum Vary {
-    /// `KEY=LO..HI`.
+    /// `KEY=LO:HI` (or the older `KEY=LO..HI`).
     Range {
         /// The key.
         key: KeyPath,
@@ -264,7 +264,7 @@ fn vary_err(message: String) -> Error {
     }
 }
 
-const VARY_FORMS: &str = "KEY=LO..HI (a range) or KEY=A,B,... (choices)";
+const VARY_FORMS: &str = "KEY=LO:HI (a range) or KEY=A,B,... (choices)";
 
 fn bound(text: &str, what: &str, spec: &str) -> Result<Real, Error> {
     let t = text.trim();
@@ -287,12 +287,25 @@ impl Vary {
             .split_once('=')
             .ok_or_else(|| vary_err(format!("`{shown}` is not {VARY_FORMS}")))?;
         let key = KeyPath::parse(key).map_err(|m| vary_err(format!("`{shown}`: {m}")))?;
-        if let Some((lo, hi)) = values.split_once("..") {
+        // One grammar for ranges with `tripod sweep --set KEY=START:STOP:STEPS`:
+        // a range is LO:HI; the older LO..HI is read the same (with a hint,
+        // [`Vary::hint`]); steps are a sweep's, not an optimisation's.
+        let range = match values.split(':').collect::<Vec<_>>()[..] {
+            [lo, hi] => Some((lo, hi)),
+            [_, _, _] => {
+                return Err(vary_err(format!(
+                    "`{shown}`: START:STOP:STEPS is a sweep's grid (`tripod sweep --set`); an optimisation takes bounds, KEY=LO:HI"
+                )));
+            }
+            [_] => values.split_once(".."),
+            _ => return Err(vary_err(format!("`{shown}` is not {VARY_FORMS}"))),
+        };
+        if let Some((lo, hi)) = range {
             let lower = bound(lo, "LO", &shown)?;
             let upper = bound(hi, "HI", &shown)?;
             if lower >= upper {
                 return Err(vary_err(format!(
-                    "`{shown}`: the range {} .. {} is empty (allowed: LO < HI)",
+                    "`{shown}`: the range {}:{} is empty (allowed: LO < HI)",
                     num(lower),
                     num(upper)
                 )));
@@ -330,6 +343,21 @@ impl Vary {
             }
         }
         Ok(Vary::Choice { key, options })
+    }
+
+    /// A hint for a spec written in the older range form `KEY=LO..HI`
+    /// (read as `KEY=LO:HI`, the one range grammar of `tripod sweep --set`
+    /// and `tripod optimize --vary`); `None` for any other spec.
+    pub fn hint(spec: &str) -> Option<String> {
+        let (key, values) = spec.split_once('=')?;
+        let (lo, hi) = values.split_once("..").filter(|_| !values.contains(':'))?;
+        Some(format!(
+            "`{}`: ranges are written {}={}:{} (the grammar of `tripod sweep --set START:STOP:STEPS`); LO..HI is read the same",
+            tripod_config::fmt::terminal(spec),
+            tripod_config::fmt::terminal(key.trim()),
+            tripod_config::fmt::terminal(lo.trim()),
+            tripod_config::fmt::terminal(hi.trim())
+        ))
     }
 
     /// The key.
@@ -845,4 +873,38 @@ fn base_choices(doc: &Document, vary: &[Vary]) -> Option<Vec<usize>> {
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One grammar for ranges: `LO:HI` (sweep's START:STOP without the
+    /// steps); the older `LO..HI` reads the same, with a hint; a sweep's
+    /// STEPS is refused with a message that says so.
+    #[test]
+    fn ranges_are_lo_colon_hi_and_the_old_form_reads_the_same_with_a_hint() {
+        let range = |s: &str| match Vary::parse(s) {
+            Ok(Vary::Range { lower, upper, .. }) => (lower, upper),
+            other => panic!("{s}: {other:?}"),
+        };
+        assert_eq!(range("gait.stroke=0.02:0.04"), (0.02, 0.04));
+        assert_eq!(range("gait.stroke=0.02..0.04"), (0.02, 0.04));
+        assert_eq!(range("legs[1].foot[1]=-0.01:0.03"), (-0.01, 0.03));
+        assert!(Vary::hint("gait.stroke=0.02:0.04").is_none());
+        let h = Vary::hint("gait.stroke=0.02..0.04").unwrap();
+        assert!(h.contains("gait.stroke=0.02:0.04"), "{h}");
+        let e = Vary::parse("gait.stroke=0.02:0.04:5")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("sweep's grid") && e.contains("KEY=LO:HI"), "{e}");
+        let e = Vary::parse("gait.stroke=0.04:0.02")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("0.04:0.02 is empty"), "{e}");
+        assert!(matches!(
+            Vary::parse("legs[1].branch=positive,negative"),
+            Ok(Vary::Choice { .. })
+        ));
+    }
 }

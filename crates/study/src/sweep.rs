@@ -74,6 +74,11 @@ fn parse_axis(spec: &str) -> Result<Axis, Error> {
         .map(|k| KeyPath::parse(k).map_err(|m| arg_err(format!("`{spec}`: {m}"))))
         .collect::<Result<Vec<_>, _>>()?;
     let bad = |m: String| arg_err(format!("`{spec}`: {m}"));
+    if values.contains("..") && !values.contains(':') {
+        return Err(bad(
+            "a sweep's range is START:STOP:STEPS (LO..HI is an optimisation's older form of the bounds LO:HI)".into(),
+        ));
+    }
     let values = if values.contains(':') {
         let parts: Vec<&str> = values.split(':').collect();
         let [start, stop, steps] = parts[..] else {
@@ -619,6 +624,7 @@ mod tests {
         for bad in [
             "x",
             "x=1:2",
+            "x=1..2",
             "x=1:2:0",
             "x=nan:1:2",
             "x=1:inf:2",

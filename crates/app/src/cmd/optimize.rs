@@ -29,14 +29,16 @@ pub struct OptimizeArgs {
     #[arg(long, value_name = "NAME[=WEIGHT],...")]
     pub objective: Option<String>,
     /// A config key to vary, by the dotted path of `tripod sweep --set`
-    /// (1-based array elements): `KEY=LO..HI` for a number within bounds
-    /// (e.g. `gait.stroke=0.02..0.04`, `legs[1].foot[1]=0.07..0.11`), or
+    /// (1-based array elements): `KEY=LO:HI` for a number within bounds
+    /// (e.g. `gait.stroke=0.02:0.04`, `legs[1].foot[1]=0.07:0.11`; the
+    /// range grammar of `tripod sweep --set`, whose START:STOP:STEPS adds
+    /// the steps; the older `LO..HI` is read the same, with a hint), or
     /// `KEY=A,B,...` for a choice among values (e.g.
     /// `legs[1].branch=positive,negative`). Repeat for several keys.
     /// Default: the config's `[optimize]` `vary` list.
     #[arg(
         long = "vary",
-        value_name = "KEY=LO..HI|KEY=A,B",
+        value_name = "KEY=LO:HI|KEY=A,B",
         allow_hyphen_values = true
     )]
     pub vary: Vec<String>,
@@ -136,6 +138,9 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
             })
             .collect::<Result<Vec<_>, _>>()?
     } else {
+        for h in args.vary.iter().filter_map(|s| Vary::hint(s)) {
+            eprintln!("hint: {h}");
+        }
         args.vary
             .iter()
             .map(|s| Vary::parse(s))
@@ -144,7 +149,7 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
     if vary.is_empty() {
         return Err(arg(
             "--vary",
-            "nothing to vary: give --vary KEY=LO..HI or KEY=A,B,..., or `vary` in the config's [optimize]".into(),
+            "nothing to vary: give --vary KEY=LO:HI or KEY=A,B,..., or `vary` in the config's [optimize]".into(),
         ).into());
     }
     if objective.needs_stability() && base.stability.is_none() {
