@@ -270,7 +270,8 @@ fn bench_contact(c: &mut Criterion) {
             k = (k + 1) % ts.len();
             tick(&ctrl, &mut data, black_box(ts[k]), &mut out).unwrap();
             black_box(
-                tripod_contact::solve(&problem(&out), tripod_contact::Objective::MinNorm).unwrap(),
+                tripod_contact::solve(&problem(&out), tripod_contact::Distribution::MinNorm)
+                    .unwrap(),
             )
         })
     });
@@ -292,7 +293,7 @@ fn bench_contact(c: &mut Criterion) {
             .unwrap();
             black_box(
                 solver
-                    .solve(&problem(&out), tripod_contact::Objective::MinNorm)
+                    .solve(&problem(&out), tripod_contact::Distribution::MinNorm)
                     .unwrap(),
             )
         })
@@ -302,7 +303,7 @@ fn bench_contact(c: &mut Criterion) {
             k = (k + 1) % ts.len();
             tick(&ctrl, &mut data, black_box(ts[k]), &mut out).unwrap();
             let p = problem(&out);
-            black_box(tripod_contact::solve(&p, tripod_contact::Objective::MinNorm).unwrap());
+            black_box(tripod_contact::solve(&p, tripod_contact::Distribution::MinNorm).unwrap());
             black_box(tripod_contact::safety_factor(&p).unwrap())
         })
     });
@@ -325,7 +326,7 @@ fn bench_contact(c: &mut Criterion) {
                 let p = problem(&out);
                 black_box(
                     solver
-                        .solve(&p, tripod_contact::Objective::MinNorm)
+                        .solve(&p, tripod_contact::Distribution::MinNorm)
                         .unwrap(),
                 );
                 black_box(solver.safety_factor(&p).unwrap())
@@ -348,7 +349,7 @@ fn bench_contact(c: &mut Criterion) {
             black_box(
                 tripod::contact_solve(
                     &mut solver,
-                    tripod_contact::Objective::MinTorque,
+                    tripod_contact::Distribution::MinTorque,
                     &problem(&out),
                     &out,
                     ctrl.dynamics(),

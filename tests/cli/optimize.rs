@@ -31,9 +31,9 @@ fn the_same_seed_gives_byte_identical_output_which_passes_check_and_simulates() 
             "--objective".into(),
             "peak-torque=1,rms-torque=0.5".into(),
             "--vary".into(),
-            "gait.stroke=0.015..0.04".into(),
+            "gait.stroke=0.015:0.04".into(),
             "--vary".into(),
-            "legs[3].foot[1]=-0.01..0.03".into(),
+            "legs[3].foot[1]=-0.01:0.03".into(),
             "--vary".into(),
             "legs[1].branch=positive,negative".into(),
             "--seed".into(),
@@ -117,7 +117,7 @@ fn the_same_seed_gives_byte_identical_output_which_passes_check_and_simulates() 
             "--objective",
             "rms-torque",
             "--vary",
-            "gait.stroke=0.015..0.04",
+            "gait.stroke=0.015:0.04",
             "--seed",
             "8",
             "--evaluations",
@@ -147,9 +147,9 @@ fn a_mostly_infeasible_box_never_gives_a_design_that_fails_check() {
             "--objective",
             "peak-torque",
             "--vary",
-            "legs[1].foot[1]=0.0..0.3",
+            "legs[1].foot[1]=0.0:0.3",
             "--vary",
-            "legs[1].foot[2]=-0.2..0.3",
+            "legs[1].foot[2]=-0.2:0.3",
             "--vary",
             "legs[2].branch=positive,negative",
             "--evaluations",
@@ -172,7 +172,7 @@ fn a_mostly_infeasible_box_never_gives_a_design_that_fails_check() {
             "--objective",
             "peak-torque",
             "--vary",
-            "legs[1].foot[1]=0.5..0.9",
+            "legs[1].foot[1]=0.5:0.9",
             "--evaluations",
             "12",
             "-o",
@@ -209,7 +209,7 @@ fn minimum_cycle_time_agrees_with_tripod_fastest() {
             "--objective",
             "cycle-time",
             "--vary",
-            "gait.cycle_time=0.3..3",
+            "gait.cycle_time=0.3:3",
             "--evaluations",
             "150",
             "--format",
@@ -275,7 +275,7 @@ fn peak_torque_over_one_foothold_matches_a_fine_grid() {
             "--objective",
             "peak-torque",
             "--vary",
-            "legs[3].foot[1]=-0.02..0.04",
+            "legs[3].foot[1]=-0.02:0.04",
             "--evaluations",
             "200",
             "--format",
@@ -301,7 +301,7 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
                 "--objective",
                 "peak-torque",
                 "--vary",
-                "gait.strok=0.01..0.02",
+                "gait.strok=0.01:0.02",
             ][..],
             2,
             "--vary: `gait.strok` = 0.01: the config does not take it: gait.strok: unknown field `strok`, expected one of",
@@ -311,17 +311,17 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
                 "--objective",
                 "peak-torque",
                 "--vary",
-                "gait.stroke=0.02..0.02",
+                "gait.stroke=0.02:0.02",
             ],
             2,
-            "--vary: `gait.stroke=0.02..0.02`: the range 0.02 .. 0.02 is empty (allowed: LO < HI)",
+            "--vary: `gait.stroke=0.02:0.02`: the range 0.02:0.02 is empty (allowed: LO < HI)",
         ),
         (
             &[
                 "--objective",
                 "peak-torque",
                 "--vary",
-                "gait.stroke=0.04..0.02",
+                "gait.stroke=0.04:0.02",
             ],
             2,
             "is empty (allowed: LO < HI)",
@@ -349,7 +349,7 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
         (
             &["--objective", "peak-torque", "--vary", "gait.stroke"],
             2,
-            "--vary: `gait.stroke` is not KEY=LO..HI (a range) or KEY=A,B,... (choices)",
+            "--vary: `gait.stroke` is not KEY=LO:HI (a range) or KEY=A,B,... (choices)",
         ),
         (
             &["--objective", "peak-torque", "--vary", "gait.stroke=x..1"],
@@ -377,7 +377,7 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
             "at least two choices",
         ),
         (
-            &["--objective", "peak-torque", "--vary", "gait.mode=0.1..0.2"],
+            &["--objective", "peak-torque", "--vary", "gait.mode=0.1:0.2"],
             2,
             "`gait.mode` is a string, not a number",
         ),
@@ -386,15 +386,15 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
                 "--objective",
                 "peak-torque",
                 "--vary",
-                "gait.stroke=0.01..0.02",
+                "gait.stroke=0.01:0.02",
                 "--vary",
-                "gait.stroke=0.02..0.03",
+                "gait.stroke=0.02:0.03",
             ],
             2,
             "`gait.stroke` is varied twice",
         ),
         (
-            &["--objective", "peak", "--vary", "gait.stroke=0.01..0.02"],
+            &["--objective", "peak", "--vary", "gait.stroke=0.01:0.02"],
             2,
             "--objective: `peak` is not an objective (allowed: peak-torque, peak-hip-torque, peak-knee-torque, rms-torque, energy-per-metre, cycle-time, required-adhesion",
         ),
@@ -403,7 +403,7 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
                 "--objective",
                 "peak-torque=-1",
                 "--vary",
-                "gait.stroke=0.01..0.02",
+                "gait.stroke=0.01:0.02",
             ],
             2,
             "--objective: the weight `-1` of peak-torque is not a number in (0, 1e12]",
@@ -413,13 +413,13 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
                 "--objective",
                 "peak-torque=nan",
                 "--vary",
-                "gait.stroke=0.01..0.02",
+                "gait.stroke=0.01:0.02",
             ],
             2,
             "the weight `nan`",
         ),
         (
-            &["--objective", "", "--vary", "gait.stroke=0.01..0.02"],
+            &["--objective", "", "--vary", "gait.stroke=0.01:0.02"],
             2,
             "--objective: the objective is empty",
         ),
@@ -428,7 +428,7 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
                 "--objective",
                 "required-adhesion",
                 "--vary",
-                "gait.stroke=0.01..0.02",
+                "gait.stroke=0.01:0.02",
             ],
             2,
             "--objective: required-adhesion needs contacts",
@@ -438,7 +438,7 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
                 "--objective",
                 "peak-torque",
                 "--vary",
-                "gait.stroke=0.01..0.02",
+                "gait.stroke=0.01:0.02",
                 "--evaluations",
                 "0",
             ],
@@ -450,7 +450,7 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
                 "--objective",
                 "peak-torque",
                 "--vary",
-                "gait.stroke=0.01..0.02",
+                "gait.stroke=0.01:0.02",
                 "--evaluations",
                 "-5",
             ],
@@ -472,7 +472,7 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
         "{}",
         stderr(&o)
     );
-    let o = optimize(&dir, &["--vary", "gait.stroke=0.01..0.02"]);
+    let o = optimize(&dir, &["--vary", "gait.stroke=0.01:0.02"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains("--objective: no objective"),
@@ -501,7 +501,7 @@ fn required_adhesion_is_minimised_with_contacts() {
             "--objective",
             "required-adhesion",
             "--vary",
-            "gait.stroke=0.02..0.04",
+            "gait.stroke=0.02:0.04",
             "--evaluations",
             "8",
             "--format",
@@ -530,7 +530,7 @@ fn required_adhesion_is_minimised_with_contacts() {
 fn the_optimize_section_of_a_config() {
     let dir = tempdir("optimize-section");
     let text = format!(
-        "{}\n[optimize]\nobjective = \"peak-hip-torque\"\nvary = [\"gait.stroke=0.015..0.04\", \"legs[3].foot[1]=-0.01..0.03\"]\nseed = 3\nevaluations = 16\n",
+        "{}\n[optimize]\nobjective = \"peak-hip-torque\"\nvary = [\"gait.stroke=0.015:0.04\", \"legs[3].foot[1]=-0.01:0.03\"]\nseed = 3\nevaluations = 16\n",
         tripod_config::PAPER_ROBOT_TOML
     );
     std::fs::write(dir.join("opt.toml"), &text).unwrap();
@@ -554,7 +554,7 @@ fn the_optimize_section_of_a_config() {
             "--objective",
             "rms-torque",
             "--vary",
-            "gait.stroke=0.02..0.03",
+            "gait.stroke=0.02:0.03",
             "--evaluations",
             "8",
             "--seed",
@@ -575,12 +575,12 @@ fn the_optimize_section_of_a_config() {
     assert_eq!(v["variables"].as_array().unwrap().len(), 1);
     for (section, want) in [
         (
-            "objective = \"peak\"\nvary = [\"gait.stroke=0.01..0.02\"]",
+            "objective = \"peak\"\nvary = [\"gait.stroke=0.01:0.02\"]",
             ":13: optimize.objective: `peak` is not an objective (allowed:",
         ),
         (
-            "objective = \"peak-torque\"\nvary = [\"gait.stroke=0.02..0.01\"]",
-            ":9: optimize.vary[1]: `gait.stroke=0.02..0.01`: the range 0.02 .. 0.01 is empty",
+            "objective = \"peak-torque\"\nvary = [\"gait.stroke=0.02:0.01\"]",
+            ":9: optimize.vary[1]: `gait.stroke=0.02:0.01`: the range 0.02:0.01 is empty",
         ),
         (
             "evaluations = 0",
@@ -604,4 +604,54 @@ fn the_optimize_section_of_a_config() {
         assert!(e.contains("bad.toml") && e.contains(want), "{section}: {e}");
         assert_eq!(e.trim_end().lines().count(), 1, "{e}");
     }
+}
+
+/// One range grammar (issue 21): `--vary KEY=LO:HI` as `tripod sweep --set`
+/// writes START:STOP; the older `KEY=LO..HI` gives the same optimum with a
+/// `hint:` line naming the form to write; a sweep's `LO:HI:STEPS` is a
+/// usage error that says so.
+#[test]
+fn the_old_range_form_reads_the_same_with_a_hint() {
+    let dir = tempdir("opt-grammar");
+    let run = |spec: &str| {
+        tripod(
+            &dir,
+            &[
+                "optimize",
+                "--objective",
+                "peak-torque",
+                "--vary",
+                spec,
+                "--evaluations",
+                "8",
+                "--quiet",
+                "--format",
+                "json",
+                "-o",
+                dir.join(spec.replace(['=', ':', '.', '[', ']'], "_"))
+                    .to_str()
+                    .unwrap(),
+            ],
+        )
+    };
+    let colon = run("gait.stroke=0.02:0.04");
+    assert!(colon.status.success(), "{}", stderr(&colon));
+    assert!(!stderr(&colon).contains("hint:"), "{}", stderr(&colon));
+    let dots = run("gait.stroke=0.02..0.04");
+    assert!(dots.status.success(), "{}", stderr(&dots));
+    let e = stderr(&dots);
+    assert!(
+        e.lines().next().unwrap_or("").starts_with(
+            "hint: `gait.stroke=0.02..0.04`: ranges are written gait.stroke=0.02:0.04"
+        ),
+        "{e}"
+    );
+    assert_eq!(json(&colon)["variables"], json(&dots)["variables"]);
+    let steps = run("gait.stroke=0.02:0.04:5");
+    assert_eq!(steps.status.code(), Some(2), "{}", stderr(&steps));
+    assert!(
+        stderr(&steps).contains("sweep's grid"),
+        "{}",
+        stderr(&steps)
+    );
 }

@@ -96,16 +96,16 @@ pub(crate) const OBJECTIVE: &[&str] = &[
     "=",
 ];
 pub(crate) const VARY: &[&str] = &[
-    "gait.stroke=0.02..0.04",
+    "gait.stroke=0.02:0.04",
     "legs[1].branch=positive,negative",
-    "legs[3].foot[1]=-0.01..0.03",
-    "gait.stroke=0.04..0.02",
-    "gait.stroke=0.02..0.02",
+    "legs[3].foot[1]=-0.01:0.03",
+    "gait.stroke=0.04:0.02",
+    "gait.stroke=0.02:0.02",
     "gait.stroke=nan..1",
     "gait.stroke=1..inf",
     "gait.stroke",
-    "gait.mode=1..2",
-    "legs[0].foot[1]=0..1",
+    "gait.mode=1:2",
+    "legs[0].foot[1]=0:1",
     "legs[1].branch=up,down",
     "legs[1].branch=positive",
     "trunk.mass=1e300..1e301",
@@ -335,7 +335,7 @@ pub(crate) fn every_flag_with_every_value_of_its_kind_fails_cleanly() {
                 if cmd == "optimize" {
                     for (f, v) in [
                         ("--objective", "peak-torque"),
-                        ("--vary", "gait.stroke=0.02..0.04"),
+                        ("--vary", "gait.stroke=0.02:0.04"),
                         ("--evaluations", "2"),
                     ] {
                         if f != flag {
@@ -388,7 +388,7 @@ proptest! {
         for cmd in [
             &["check"][..], &["fk"], &["ik"], &["simulate", "--rate", "1"], &["report", "--rate", "1"],
             &["export", "urdf"], &["sweep", "--set", "trunk.mass=1,2", "--rate", "1"],
-            &["optimize", "--objective", "peak-torque", "--vary", "gait.stroke=0.02..0.04", "--evaluations", "1", "--quiet"],
+            &["optimize", "--objective", "peak-torque", "--vary", "gait.stroke=0.02:0.04", "--evaluations", "1", "--quiet"],
         ] {
             let mut args: Vec<String> = cmd.iter().map(|s| s.to_string()).collect();
             args.insert(1 + usize::from(cmd[0] == "export"), p.clone());

@@ -497,17 +497,17 @@ pub(crate) fn bad_transfer_times_are_exit_3_naming_the_key() {
 pub(crate) fn a_bad_optimize_vary_entry_names_the_file_line_and_entry() {
     let d = scratch();
     for (k, (entry, want)) in [
-        ("nosuch=0..1", "unknown field `nosuch`"),
-        ("legs[7].foot[1]=0..1", "`legs[7]` does not exist"),
+        ("nosuch=0:1", "unknown field `nosuch`"),
+        ("legs[7].foot[1]=0:1", "`legs[7]` does not exist"),
         ("gait.mode=paper,bogus", "unknown variant `bogus`"),
         ("trunk.side=a,b", "is a number, not a string"),
-        ("gait.stroke=0.01..0.02", "`gait.stroke` is varied twice"),
+        ("gait.stroke=0.01:0.02", "`gait.stroke` is varied twice"),
     ]
     .into_iter()
     .enumerate()
     {
         let text = format!(
-            "{}\n[optimize]\nobjective = \"peak-torque\"\nvary = [\n  \"gait.stroke=0.02..0.03\",\n  \"{entry}\",\n]\n",
+            "{}\n[optimize]\nobjective = \"peak-torque\"\nvary = [\n  \"gait.stroke=0.02:0.03\",\n  \"{entry}\",\n]\n",
             tripod_config::PAPER_ROBOT_TOML
         );
         // The entry's line: the config, a blank line, the section, the
@@ -532,7 +532,7 @@ pub(crate) fn a_bad_optimize_vary_entry_names_the_file_line_and_entry() {
         assert!(m.contains(want) && !m.contains("--vary"), "{entry}: {m}");
         // From the command line: the flag, exit 2 (twice: both flags).
         let flags: Vec<&str> = if entry.starts_with("gait.stroke") {
-            vec!["--vary", "gait.stroke=0.02..0.03", "--vary", entry]
+            vec!["--vary", "gait.stroke=0.02:0.03", "--vary", entry]
         } else {
             vec!["--vary", entry]
         };
@@ -553,7 +553,7 @@ pub(crate) fn a_bad_optimize_vary_entry_names_the_file_line_and_entry() {
             format!(":{first}:"),
         ),
         (
-            "\"gait.stroke=0.3..0.4\"",
+            "\"gait.stroke=0.3:0.4\"",
             4,
             "within the bounds of optimize.vary: ".into(),
         ),

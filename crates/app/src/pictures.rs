@@ -82,8 +82,8 @@ pub fn write_into(
 
 /// Renders every file in memory, then writes each atomically into `dir`.
 fn draw_into(run: &Run, cfg: &RobotConfig, dir: &Path) -> Result<Pictures, AppError> {
-    let files =
-        tripod_plot::render_all(run, cfg, &tripod_plot::Options::default()).map_err(plot_err)?;
+    let files = tripod_plot::render_all(run, cfg, &tripod_plot::PictureOptions::default())
+        .map_err(plot_err)?;
     let mut written = Vec::with_capacity(files.len());
     for f in &files {
         let path = dir.join(&f.name);

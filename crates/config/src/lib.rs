@@ -124,7 +124,7 @@ pub struct Stability {
     /// The safety factor `S` (default 1.5, `docs/stability.md` section 3).
     pub safety_factor: Real,
     /// How the required wrench is shared among the feet.
-    pub objective: tripod_contact::Objective,
+    pub objective: tripod_contact::Distribution,
 }
 
 /// A motor with the name the config gives it.

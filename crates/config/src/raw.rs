@@ -141,7 +141,7 @@ pub(crate) struct RawPath {
 
 /// `[optimize]`: what `tripod optimize` minimises over which keys, as its
 /// flags spell them (`objective = "peak-torque"`, `vary =
-/// ["gait.stroke=0.02..0.04"]`); the app checks the words.
+/// ["gait.stroke=0.02:0.04"]`); the app checks the words.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawOptimize {

@@ -11,7 +11,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tripod_contact::{
-    Body, Contact, ContactProblem, Foot, Holding, LegTorque, Matrix2, Objective, Path, Solver,
+    Body, Contact, ContactProblem, Distribution, Foot, Holding, LegTorque, Matrix2, Method, Solver,
     SuctionCup, Vec2, Vec3, required_wrench, solve, solve_min_torque, solve_min_torque_barrier,
 };
 
@@ -52,14 +52,14 @@ fn problem(three: bool, holding: f64) -> ContactProblem {
     }
 }
 
-fn tag(p: &ContactProblem, o: Objective) -> String {
+fn tag(p: &ContactProblem, o: Distribution) -> String {
     let mut s = Solver::new();
-    match (s.solve(p, o), s.last_path()) {
+    match (s.solve(p, o), s.last_method()) {
         (Err(_), _) => "falls".into(),
-        (Ok(_), Some(Path::Newton { steps, .. })) => format!("newton {steps} steps"),
-        (Ok(_), Some(Path::ClosedForm)) => "closed form".into(),
-        (Ok(_), Some(Path::Barrier)) => "barrier".into(),
-        (Ok(_), Some(Path::Proximal { outer, inner, .. })) => {
+        (Ok(_), Some(Method::Newton { steps, .. })) => format!("newton {steps} steps"),
+        (Ok(_), Some(Method::ClosedForm)) => "closed form".into(),
+        (Ok(_), Some(Method::Barrier)) => "barrier".into(),
+        (Ok(_), Some(Method::Proximal { outer, inner, .. })) => {
             format!("proximal {outer} projections, {inner} newton steps")
         }
         (Ok(_), _) => "trivial".into(),
@@ -77,8 +77,8 @@ fn fixed(c: &mut Criterion) {
     ] {
         let p = problem(three, holding);
         for (oname, o) in [
-            ("min-norm", Objective::MinNorm),
-            ("max-margin", Objective::MaxMargin),
+            ("min-norm", Distribution::MinNorm),
+            ("max-margin", Distribution::MaxMargin),
         ] {
             eprintln!("{name} / {oname}: {}", tag(&p, o));
             g.bench_function(format!("{name} / {oname}"), |b| {
@@ -111,11 +111,11 @@ fn torque_legs() -> [LegTorque; 3] {
 
 fn torque_tag(p: &ContactProblem, legs: &[LegTorque; 3]) -> String {
     let mut s = Solver::new();
-    match (s.solve_min_torque(p, legs), s.last_path()) {
+    match (s.solve_min_torque(p, legs), s.last_method()) {
         (Err(_), _) => "falls".into(),
-        (Ok(_), Some(Path::Newton { steps, .. })) => format!("newton {steps} steps"),
-        (Ok(_), Some(Path::ClosedForm)) => "closed form".into(),
-        (Ok(_), Some(Path::Barrier)) => "barrier".into(),
+        (Ok(_), Some(Method::Newton { steps, .. })) => format!("newton {steps} steps"),
+        (Ok(_), Some(Method::ClosedForm)) => "closed form".into(),
+        (Ok(_), Some(Method::Barrier)) => "barrier".into(),
         (Ok(_), _) => "trivial".into(),
     }
 }
@@ -166,8 +166,10 @@ fn min_torque(c: &mut Criterion) {
     let mut steps = Vec::new();
     for p in &ticks {
         let _ = s.solve_min_torque(p, &legs);
-        steps.push(match s.last_path() {
-            Some(Path::Newton { steps, warm }) => format!("{steps}{}", if warm { "w" } else { "" }),
+        steps.push(match s.last_method() {
+            Some(Method::Newton { steps, warm }) => {
+                format!("{steps}{}", if warm { "w" } else { "" })
+            }
             other => format!("{other:?}"),
         });
     }

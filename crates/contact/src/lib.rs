@@ -7,7 +7,7 @@
 //! suction cup, a magnet or dry-adhesive pad, with pull-off, slip, tilt and
 //! twist limits and a safety factor), and the distribution of the required
 //! wrench among up to three feet as a convex program ([`solve`], objectives
-//! [`Objective`]), with per-foot margins, the robot's safety factor
+//! [`Distribution`]), with per-foot margins, the robot's safety factor
 //! ([`safety_factor`], `max-margin`) and, when no admissible wrench exists,
 //! the way the robot falls ([`Fall`]) as an error, never a panic.
 //!
@@ -65,7 +65,7 @@
 //! }).unwrap();
 //! let foot = |x: f64| Foot { position: Vec2::new(x, 0.0), contact: cup, in_contact: true };
 //! let p = ContactProblem { required, feet: [foot(-0.1), foot(0.1), Foot::default()], safety_factor: 1.5 };
-//! let s = solve(&p, Objective::MaxMargin).unwrap();
+//! let s = solve(&p, Distribution::MaxMargin).unwrap();
 //! // Per cup: S (W / 2) max(1 / mu, h / r) = 1.5 * 1.4715 * 5 = 11.04 N of holding force.
 //! assert!((s.feet[0].required_holding - 1.5 * 0.5 * 0.3 * 9.81 * 5.0).abs() < 1e-6);
 //! ```
@@ -80,8 +80,8 @@ mod solve;
 pub use balance::{Body, Wrench3, required_wrench};
 pub use model::{Contact, Holding, MIN_ARM_RATIO, Pad, SuctionCup, safety};
 pub use solve::{
-    ContactProblem, Fall, FallMode, Foot, FootResult, LegTorque, MAX_FEET, MIN_TORQUE_DELTA,
-    Objective, Path, Quantity, SafetyFactor, Solution, Solver, safety_factor,
+    ContactProblem, Distribution, Fall, FallMode, Foot, FootResult, FootWrenches, LegTorque,
+    MAX_FEET, MIN_TORQUE_DELTA, Method, Quantity, SafetyFactor, Solver, safety_factor,
     safety_factor_by_barrier, solve, solve_min_torque, solve_min_torque_barrier,
 };
 pub use tripod_geometry::{Matrix2, Real, Vec2, Vec3};

@@ -1,6 +1,6 @@
 //! The contact solver (`docs/stability.md`, sections 4 and 5): [`Solver`],
 //! which keeps the last call's multipliers for the next, [`solve`], the
-//! path a call took ([`Path`]), and the modules of its parts: the problem
+//! path a call took ([`Method`]), and the modules of its parts: the problem
 //! and its solution, the scaled program, the barrier method, `min-norm`,
 //! `max-margin` and the safety factor, `min-torque`, and the falls.
 
@@ -16,7 +16,7 @@ pub use fall::{Fall, FallMode, Quantity};
 pub use margin::{safety_factor, safety_factor_by_barrier};
 pub use min_torque::{MIN_TORQUE_DELTA, solve_min_torque, solve_min_torque_barrier};
 pub use problem::{
-    ContactProblem, Foot, FootResult, LegTorque, MAX_FEET, Objective, SafetyFactor, Solution,
+    ContactProblem, Distribution, Foot, FootResult, FootWrenches, LegTorque, MAX_FEET, SafetyFactor,
 };
 
 use crate::fast_torque;
@@ -26,7 +26,7 @@ use margin::MarginWarm;
 /// Which path a [`Solver`] call took.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
-pub enum Path {
+pub enum Method {
     /// No foot on the surface, or a balance with no solution (a tip).
     Trivial,
     /// The closed-form minimum-norm balance met every limit.
@@ -63,7 +63,7 @@ pub enum Path {
 /// limit active the next call starts with the Newton method from those
 /// multipliers (no factorisation); after one without, with the closed form
 /// (one 6 x 6 Cholesky), then the Newton method from the multipliers.
-/// `max-margin` ([`Solver::solve`] with [`Objective::MaxMargin`], or
+/// `max-margin` ([`Solver::solve`] with [`Distribution::MaxMargin`], or
 /// [`Solver::safety_factor`]) keeps its own last optimum, multipliers and
 /// proximal parameter and starts the proximal iteration from them. A
 /// change of the feet on the surface (a phase boundary) starts cold.
@@ -73,7 +73,7 @@ pub enum Path {
 ///
 /// # Example
 /// ```
-/// use tripod_contact::{Contact, ContactProblem, Foot, Objective, Solver, Vec2, Vec3, Wrench3};
+/// use tripod_contact::{Contact, ContactProblem, Foot, Distribution, Solver, Vec2, Vec3, Wrench3};
 /// let foot = |x: f64| Foot { position: Vec2::new(x, 0.0), contact: Contact::IDEAL_POINT, in_contact: true };
 /// let mut solver = Solver::new();
 /// for k in 0..3 {
@@ -82,7 +82,7 @@ pub enum Path {
 ///         feet: [foot(-0.1), foot(0.1), Foot::default()],
 ///         safety_factor: 1.5,
 ///     };
-///     let s = solver.solve(&p, Objective::MinNorm).unwrap();
+///     let s = solver.solve(&p, Distribution::MinNorm).unwrap();
 ///     assert!((s.feet[1].force.y - (0.5 + 0.005 * k as f64)).abs() < 1e-15);
 /// }
 /// ```
@@ -96,7 +96,7 @@ pub struct Solver {
     active: bool,
     /// The feet on the surface there: a warm start needs the same.
     feet: [bool; MAX_FEET],
-    path: Option<Path>,
+    path: Option<Method>,
     /// The last `max-margin` optimum (of [`Solver::solve`] or
     /// [`Solver::safety_factor`]).
     margin: Option<MarginWarm>,
@@ -131,7 +131,7 @@ impl Solver {
 
     /// The path the last call took (`None` before the first call, or after
     /// an input error).
-    pub fn last_path(&self) -> Option<Path> {
+    pub fn last_method(&self) -> Option<Method> {
         self.path
     }
 
@@ -139,7 +139,11 @@ impl Solver {
     ///
     /// # Errors
     /// Those of [`solve`].
-    pub fn solve(&mut self, p: &ContactProblem, objective: Objective) -> Result<Solution, Error> {
+    pub fn solve(
+        &mut self,
+        p: &ContactProblem,
+        objective: Distribution,
+    ) -> Result<FootWrenches, Error> {
         self.path = None;
         let r = self.solve_inner(p, objective);
         if r.is_err() {
@@ -169,16 +173,16 @@ impl Solver {
 /// # Example
 /// Two ideal point feet under a 1 N upward load between them share it:
 /// ```
-/// use tripod_contact::{Contact, ContactProblem, Foot, Objective, Vec2, Vec3, Wrench3, solve};
+/// use tripod_contact::{Contact, ContactProblem, Foot, Distribution, Vec2, Vec3, Wrench3, solve};
 /// let foot = |x: f64| Foot { position: Vec2::new(x, 0.0), contact: Contact::IDEAL_POINT, in_contact: true };
 /// let p = ContactProblem {
 ///     required: Wrench3 { force: Vec3::new(0.0, 1.0, 0.0), moment: Vec3::zeros() },
 ///     feet: [foot(-0.1), foot(0.1), Foot::default()],
 ///     safety_factor: 1.5,
 /// };
-/// let s = solve(&p, Objective::MinNorm).unwrap();
+/// let s = solve(&p, Distribution::MinNorm).unwrap();
 /// assert!((s.feet[0].force.y - 0.5).abs() < 1e-15);
 /// ```
-pub fn solve(p: &ContactProblem, objective: Objective) -> Result<Solution, Error> {
+pub fn solve(p: &ContactProblem, objective: Distribution) -> Result<FootWrenches, Error> {
     Solver::new().solve(p, objective)
 }

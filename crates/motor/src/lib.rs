@@ -47,7 +47,9 @@ mod fastest;
 mod load;
 
 pub use fastest::{Fastest, SearchError, SearchOptions, Verdict, fastest_cycle};
-pub use load::{JointLoad, JointReport, MotorCheck, MotorReport, Sample, Violation, joint_name};
+pub use load::{
+    JointLoad, JointReport, MotorCheck, MotorReport, TimedCheck, Violation, joint_name,
+};
 
 pub use tripod_geometry::Real;
 

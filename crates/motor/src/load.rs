@@ -15,7 +15,7 @@ pub fn joint_name(joint: usize) -> &'static str {
 
 /// One checked operating point and its time.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
+pub struct TimedCheck {
     /// The time, s.
     pub time: Real,
     /// The check.
@@ -35,8 +35,8 @@ pub struct JointLoad {
     sum_sq: Real,
     peak_torque: Real,
     peak_speed: Real,
-    worst: Option<Sample>,
-    first_violation: Option<Sample>,
+    worst: Option<TimedCheck>,
+    first_violation: Option<TimedCheck>,
 }
 
 impl JointLoad {
@@ -75,7 +75,7 @@ impl JointLoad {
         self.sum_sq += torque * torque;
         self.peak_torque = self.peak_torque.max(torque.abs());
         self.peak_speed = self.peak_speed.max(speed.abs());
-        let s = Sample { time, check };
+        let s = TimedCheck { time, check };
         if self.worst.is_none_or(|w| check.margin < w.check.margin) {
             self.worst = Some(s);
         }
@@ -110,12 +110,12 @@ impl JointLoad {
     }
 
     /// The point with the smallest envelope margin (the first such, in time).
-    pub fn worst(&self) -> Option<Sample> {
+    pub fn worst(&self) -> Option<TimedCheck> {
         self.worst
     }
 
     /// The first point outside the envelope.
-    pub fn first_violation(&self) -> Option<Sample> {
+    pub fn first_violation(&self) -> Option<TimedCheck> {
         self.first_violation
     }
 }
@@ -336,9 +336,9 @@ pub struct JointReport {
     /// `1 - rms / rated`.
     pub thermal_margin: Real,
     /// The point with the smallest envelope margin.
-    pub worst: Option<Sample>,
+    pub worst: Option<TimedCheck>,
     /// The first point outside the envelope.
-    pub first_violation: Option<Sample>,
+    pub first_violation: Option<TimedCheck>,
 }
 
 impl JointReport {
@@ -365,7 +365,7 @@ impl MotorReport {
     /// violation (by time, then leg, then joint) or, when there is none, the
     /// thermal violation with the largest RMS-to-rated ratio.
     pub fn verdict(&self) -> Result<(), Violation> {
-        let mut first: Option<(&JointReport, Sample)> = None;
+        let mut first: Option<(&JointReport, TimedCheck)> = None;
         for r in self.joints.iter().flatten() {
             if let Some(s) = r.first_violation
                 && first.is_none_or(|(_, f)| s.time < f.time)

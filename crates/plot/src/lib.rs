@@ -73,7 +73,7 @@
 //!     config: tripod_config::PAPER_ROBOT_TOML.into(),
 //! };
 //! let run = Run::new(settings, samples, "example").unwrap();
-//! let mut opts = tripod_plot::Options::default();
+//! let mut opts = tripod_plot::PictureOptions::default();
 //! opts.workspace_grid = 40; // a coarse grid for a quick example
 //! let files = tripod_plot::render_all(&run, &cfg, &opts).unwrap();
 //! let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
@@ -142,7 +142,7 @@ impl Made {
 /// What to draw and how finely.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
-pub struct Options {
+pub struct PictureOptions {
     /// Frames per second of the animation and of the report's slider (the
     /// run is subsampled to this rate; a run longer than 1500 frames is
     /// shown at the rate that gives 1500).
@@ -152,7 +152,7 @@ pub struct Options {
     pub workspace_grid: usize,
 }
 
-impl Default for Options {
+impl Default for PictureOptions {
     fn default() -> Self {
         Self {
             fps: 25.0,
@@ -216,7 +216,11 @@ fn ensure_font() -> Result<(), Error> {
 /// writes nothing.
 ///
 /// Fails with [`Error::Font`] or [`Error::Draw`] when drawing fails.
-pub fn render_all(run: &Run, cfg: &RobotConfig, opts: &Options) -> Result<Vec<Output>, Error> {
+pub fn render_all(
+    run: &Run,
+    cfg: &RobotConfig,
+    opts: &PictureOptions,
+) -> Result<Vec<Output>, Error> {
     ensure_font()?;
     let made = Made::of(&run.settings);
     let mut out = Vec::with_capacity(FILE_NAMES.len());

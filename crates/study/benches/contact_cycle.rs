@@ -11,7 +11,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tripod_contact::{
-    Contact, ContactProblem, Foot, Holding, Objective, Path, Solver, SuctionCup, Vec2, Vec3,
+    Contact, ContactProblem, Distribution, Foot, Holding, Method, Solver, SuctionCup, Vec2, Vec3,
     Wrench3, safety_factor, solve,
 };
 use tripod_sim::{Controller, Tick, TickData, tick};
@@ -72,8 +72,8 @@ fn cycle(c: &mut Criterion) {
     ] {
         let all = paper_cycle(holding);
         for (oname, o) in [
-            ("min-norm", Objective::MinNorm),
-            ("max-margin", Objective::MaxMargin),
+            ("min-norm", Distribution::MinNorm),
+            ("max-margin", Distribution::MaxMargin),
         ] {
             let ps = all.clone();
             // Per-tick paths (cold and warm), and the hardest tick for the
@@ -86,14 +86,14 @@ fn cycle(c: &mut Criterion) {
                 let mut c = Solver::new();
                 let _ = c.solve(p, o);
                 cold_newton += usize::from(matches!(
-                    c.last_path(),
-                    Some(Path::Newton { .. } | Path::Proximal { .. })
+                    c.last_method(),
+                    Some(Method::Newton { .. } | Method::Proximal { .. })
                 ));
                 falls += usize::from(s.solve(p, o).is_err());
                 // Newton steps (min-norm) or projections (max-margin).
-                let steps = match s.last_path() {
-                    Some(Path::Newton { steps, .. }) => Some(steps),
-                    Some(Path::Proximal { outer, inner, .. }) => {
+                let steps = match s.last_method() {
+                    Some(Method::Newton { steps, .. }) => Some(steps),
+                    Some(Method::Proximal { outer, inner, .. }) => {
                         (projections, inner_steps) = (projections + outer, inner_steps + inner);
                         Some(outer)
                     }
@@ -110,7 +110,7 @@ fn cycle(c: &mut Criterion) {
                 "cycle {name} {oname}: {} ticks, newton or proximal {cold_newton} cold / {warm_newton} warm, {falls} falls, hardest warm tick {hard} ({hard_steps} steps or projections)",
                 ps.len()
             );
-            if o == Objective::MaxMargin {
+            if o == Distribution::MaxMargin {
                 eprintln!(
                     "  warm max-margin: {projections} projections, {inner_steps} newton steps in all"
                 );
@@ -131,7 +131,7 @@ fn cycle(c: &mut Criterion) {
                     }
                 })
             });
-            if o == Objective::MaxMargin {
+            if o == Distribution::MaxMargin {
                 // What a caller that solves min-norm for the wrenches calls
                 // per sample for the safety factor: cold and warm.
                 g.bench_function(format!("{name} safety_factor cold cycle"), |b| {

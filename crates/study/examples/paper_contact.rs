@@ -15,8 +15,8 @@
 //! which tripod-contact cannot see).
 
 use tripod_contact::{
-    Contact, ContactProblem, Error, Foot, Holding, Objective, Real, SafetyFactor, SuctionCup, Vec2,
-    Vec3, Wrench3, safety_factor, solve,
+    Contact, ContactProblem, Distribution, Error, Foot, Holding, Real, SafetyFactor, SuctionCup,
+    Vec2, Vec3, Wrench3, safety_factor, solve,
 };
 use tripod_sim::{Controller, Tick, TickData, tick};
 
@@ -98,7 +98,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 feet,
                 safety_factor: S,
             };
-            match solve(&p, Objective::MinNorm) {
+            match solve(&p, Distribution::MinNorm) {
                 Ok(sol) => {
                     for i in 0..3 {
                         if p.feet[i].in_contact {

@@ -74,7 +74,7 @@ pub use simulate::{
     TorqueSummaryJson, plan, settings, simulate, warnings,
 };
 pub use stability::{
-    CycleStability, StabilityJson, StageJson, objective_name, problem as contact_problem,
+    CycleStability, StabilityJson, StageJson, problem as contact_problem,
     render as render_stability, render_report as render_stability_report,
     solve_tick as contact_solve,
 };

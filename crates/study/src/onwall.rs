@@ -13,7 +13,9 @@
 
 use serde::Serialize;
 use tripod_config::Stability;
-use tripod_contact::{ContactProblem, Error as CErr, Fall, Objective, SafetyFactor, Solver, Vec3};
+use tripod_contact::{
+    ContactProblem, Distribution, Error as CErr, Fall, SafetyFactor, Solver, Vec3,
+};
 use tripod_dynamics::{DynamicsModel, JointState};
 use tripod_geometry::LEGS;
 use tripod_record::{BearingLoad, FootStability, LegStability, StabilitySample};
@@ -131,7 +133,7 @@ impl<'a> OnWallEvaluator<'a> {
                         }),
                     }
                 }));
-                if self.st.objective == Objective::MaxMargin {
+                if self.st.objective == Distribution::MaxMargin {
                     from_solution = sol.safety_factor;
                 }
             }
@@ -253,7 +255,7 @@ impl RunStability {
         Self {
             gravity_m_s2: [st.gravity.x, st.gravity.y, st.gravity.z],
             safety_factor: st.safety_factor,
-            objective: crate::stability::objective_name(st.objective),
+            objective: st.objective.name(),
             samples: 0,
             falling_samples: 0,
             first_fall: None,

@@ -15,7 +15,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use tripod_config::{RobotConfig, Stability};
 use tripod_contact::{
-    ContactProblem, Error as CErr, LegTorque, Matrix2, Objective, Solution, Solver, Vec3,
+    ContactProblem, Distribution, Error as CErr, FootWrenches, LegTorque, Matrix2, Solver, Vec3,
 };
 use tripod_dynamics::DynamicsModel;
 use tripod_geometry::LEGS;
@@ -113,15 +113,6 @@ pub fn problem(st: &Stability, mass: f64, out: &Tick) -> ContactProblem {
     }
 }
 
-/// The objective's name as the config spells it (`surface.objective`).
-pub fn objective_name(o: Objective) -> &'static str {
-    match o {
-        Objective::MaxMargin => "max-margin",
-        Objective::MinTorque => "min-torque",
-        _ => "min-norm",
-    }
-}
-
 /// The contact solve of one tick under the config's objective, started
 /// from `solver`'s previous call (consecutive samples of a run: a warm
 /// start, docs/stability.md section 4). `min-torque` takes each support
@@ -135,12 +126,12 @@ pub fn objective_name(o: Objective) -> &'static str {
 /// [`tripod_contact::Solver::solve_min_torque`] (a fall among them).
 pub fn solve_tick(
     solver: &mut Solver,
-    objective: Objective,
+    objective: Distribution,
     p: &ContactProblem,
     out: &Tick,
     dynamics: &DynamicsModel,
-) -> Result<Solution, CErr> {
-    if objective != Objective::MinTorque {
+) -> Result<FootWrenches, CErr> {
+    if objective != Distribution::MinTorque {
         return solver.solve(p, objective);
     }
     let (sn, cs) = out.gait.heading.sin_cos();
@@ -237,7 +228,7 @@ impl CycleStability {
             samples: self.samples,
             gravity_m_s2: [st.gravity.x, st.gravity.y, st.gravity.z],
             safety_factor: st.safety_factor,
-            objective: objective_name(st.objective),
+            objective: st.objective.name(),
             stages: self.stages,
             falling_samples: self.falling,
             smallest_holding_n: smallest,
@@ -332,7 +323,7 @@ fn smallest_alone_of(
             }
             let mut q = *p;
             q.feet[i].contact = p.feet[i].contact.with_holding(f).map_err(|e| (*t, e))?;
-            match solver.solve(&q, Objective::MinNorm) {
+            match solver.solve(&q, Distribution::MinNorm) {
                 Ok(_) => {}
                 Err(CErr::Falls(_)) => return Ok(false),
                 Err(e) => return Err((*t, e)),
@@ -493,9 +484,9 @@ mod tests {
                 .max((fp.y - p.required.force.y).abs())
                 .max((mz - p.required.moment.z).abs());
             for (s, o) in solvers.iter_mut().zip([
-                Objective::MinNorm,
-                Objective::MinTorque,
-                Objective::MaxMargin,
+                Distribution::MinNorm,
+                Distribution::MinTorque,
+                Distribution::MaxMargin,
             ]) {
                 let sol = solve_tick(s, o, &p, &out, ctrl.dynamics()).unwrap();
                 solves += 1;
@@ -563,9 +554,9 @@ mod tests {
                 tick(&ctrl, &mut data, ctrl.tick_time(k, 1000.0), &mut out).unwrap();
                 let p = problem(&st, mass, &out);
                 for (s, o) in solvers.iter_mut().zip([
-                    Objective::MinNorm,
-                    Objective::MinTorque,
-                    Objective::MaxMargin,
+                    Distribution::MinNorm,
+                    Distribution::MinTorque,
+                    Distribution::MaxMargin,
                 ]) {
                     solved += usize::from(solve_tick(s, o, &p, &out, ctrl.dynamics()).is_ok());
                     solved += usize::from(matches!(s.safety_factor(&p), Ok(Some(_))));

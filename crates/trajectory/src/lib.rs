@@ -75,7 +75,7 @@ pub enum Error {
 
 /// Position, speed and acceleration at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Sample {
+pub struct State {
     /// Position (rad for a joint, m for a path).
     pub q: Real,
     /// Speed, per second.
@@ -171,35 +171,35 @@ impl Lspb {
     #[inline]
     // `!(t >= 0.0)` on purpose: a NaN time takes the rest-at-start branch.
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
-    pub fn sample(&self, t: Real) -> Sample {
+    pub fn sample(&self, t: Real) -> State {
         let (tf, tb, acc) = (self.tf, self.tb, self.acc);
         if t >= tf {
-            Sample {
+            State {
                 q: self.qf,
                 qd: 0.0,
                 qdd: 0.0,
             }
         } else if !(t >= 0.0) {
-            Sample {
+            State {
                 q: self.q0,
                 qd: 0.0,
                 qdd: 0.0,
             }
         } else if t < tb {
-            Sample {
+            State {
                 q: self.q0 + 0.5 * acc * t * t,
                 qd: acc * t,
                 qdd: acc,
             }
         } else if t < tf - tb {
-            Sample {
+            State {
                 q: self.q0 + acc * tb * (t - 0.5 * tb),
                 qd: acc * tb,
                 qdd: 0.0,
             }
         } else {
             let r = tf - t;
-            Sample {
+            State {
                 q: self.qf - 0.5 * acc * r * r,
                 qd: acc * r,
                 qdd: -acc,

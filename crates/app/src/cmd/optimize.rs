@@ -138,13 +138,16 @@ pub(crate) fn run(args: OptimizeArgs) -> Result<String, AppError> {
             })
             .collect::<Result<Vec<_>, _>>()?
     } else {
+        let vary = args
+            .vary
+            .iter()
+            .map(|s| Vary::parse(s))
+            .collect::<Result<Vec<_>, _>>()?;
+        // The older range form, once every spec reads: a hint, not an error.
         for h in args.vary.iter().filter_map(|s| Vary::hint(s)) {
             eprintln!("hint: {h}");
         }
-        args.vary
-            .iter()
-            .map(|s| Vary::parse(s))
-            .collect::<Result<Vec<_>, _>>()?
+        vary
     };
     if vary.is_empty() {
         return Err(arg(

@@ -62,9 +62,9 @@ pub(super) fn stability(
         &bounds::SAFETY_FACTOR,
     )?;
     let objective = match *surface.objective.get_ref() {
-        RawObjective::MinNorm => tripod_contact::Objective::MinNorm,
-        RawObjective::MinTorque => tripod_contact::Objective::MinTorque,
-        RawObjective::MaxMargin => tripod_contact::Objective::MaxMargin,
+        RawObjective::MinNorm => tripod_contact::Distribution::MinNorm,
+        RawObjective::MinTorque => tripod_contact::Distribution::MinTorque,
+        RawObjective::MaxMargin => tripod_contact::Distribution::MaxMargin,
     };
     let mut contacts = [tripod_contact::Contact::IDEAL_POINT; 3];
     for (i, leg) in raw.legs.get_ref().iter().enumerate().take(3) {

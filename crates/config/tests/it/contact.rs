@@ -27,7 +27,7 @@ fn cups_and_the_default_surface() {
     let s = r.stability.unwrap();
     assert_eq!(s.gravity, tripod_config::Vec3::new(0.0, -9.81, 0.0));
     assert_eq!(s.safety_factor, 1.5);
-    assert_eq!(s.objective, tripod_contact::Objective::MinNorm);
+    assert_eq!(s.objective, tripod_contact::Distribution::MinNorm);
     for c in s.contacts {
         assert_eq!((c.holding(), c.mu(), c.tilt_arm()), (20.0, 0.5, 0.01));
     }
@@ -46,7 +46,7 @@ fn a_ceiling_sets_the_in_plane_gravity() {
     let s = r.stability.unwrap();
     assert_eq!(s.gravity.z, 9.81);
     assert_eq!(r.dynamics.gravity, tripod_geometry::Vec2::new(0.0, 0.0));
-    assert_eq!(s.objective, tripod_contact::Objective::MaxMargin);
+    assert_eq!(s.objective, tripod_contact::Distribution::MaxMargin);
     // Both given and different: refused, naming both keys.
     let (_, m) = err(&with(CUP, "[surface]\ngravity = [0.0, 0.0, 9.81]"));
     assert!(

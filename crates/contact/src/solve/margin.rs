@@ -6,12 +6,12 @@
 
 use super::barrier::{Kind, T_BIG, max_margin, meets, program};
 use super::fall::{Fall, classify, unbalanced};
-use super::problem::{ContactProblem, FootResult, SafetyFactor, Solution};
+use super::problem::{ContactProblem, FootResult, FootWrenches, SafetyFactor};
 use super::setup::{
     Factor, Setup, Variant, check, feet_on, foot_sets, line_moment, results, setup, setup_rows,
     setup_with,
 };
-use super::{MAX_FEET, Path, Solver};
+use super::{MAX_FEET, Method, Solver};
 use crate::fast::{self, FootSet};
 use crate::program::{NV, SHIFT, Vec6, VecN};
 use crate::{Error, Real, Vec3};
@@ -152,14 +152,14 @@ fn margin_of(t: Real) -> SafetyFactor {
 impl Solver {
     /// Like [`safety_factor`], started from the previous `max-margin`
     /// optimum of this solver (of this method or of [`Solver::solve`] with
-    /// [`Objective::MaxMargin`]) when the feet on the surface are the same:
+    /// [`Distribution::MaxMargin`]) when the feet on the surface are the same:
     /// the per-sample safety factor of a caller that solves `min-norm` for
     /// the wrenches. The same `s*` as [`safety_factor`] to round-off.
     ///
     /// # Errors
     /// Those of [`safety_factor`].
     ///
-    /// [`Objective::MaxMargin`]: crate::Objective::MaxMargin
+    /// [`Distribution::MaxMargin`]: crate::Distribution::MaxMargin
     pub fn safety_factor(&mut self, p: &ContactProblem) -> Result<Option<SafetyFactor>, Error> {
         self.path = None;
         check(p)?;
@@ -185,7 +185,7 @@ impl Solver {
                     fast::max_margin(&s.ln.rows, &s.ln.rows_b, &sets, &z0, &mu0, w.sigma)
                     && let Some(pr) = accept_margin(p, &s, pr, hmax)
                 {
-                    self.path = Some(Path::Proximal {
+                    self.path = Some(Method::Proximal {
                         outer: pr.outer,
                         inner: pr.inner,
                         warm: true,
@@ -202,16 +202,16 @@ impl Solver {
         self.margin = None;
         let s = setup_with(p, Variant::default(), true);
         if s.n == 0 {
-            self.path = Some(Path::Trivial);
+            self.path = Some(Method::Trivial);
             return Margin::NoFoot;
         }
         if let Some(fall) = unbalanced(p, &s) {
-            self.path = Some(Path::Trivial);
+            self.path = Some(Method::Trivial);
             return Margin::Unbalanced(fall);
         }
         if !s.idx[..s.n].iter().any(|&i| p.feet[i].contact.limited()) {
             // No limit at all: the least-norm balance, t* = 0.
-            self.path = Some(Path::ClosedForm);
+            self.path = Some(Method::ClosedForm);
             let mut x = s.ln.x;
             x[SHIFT] = 0.0;
             return Margin::Solved { t: 0.0, x, s };
@@ -228,7 +228,7 @@ impl Solver {
             fast::SIGMA0,
         ) && let Some(pr) = accept_margin(p, &s, pr, hmax)
         {
-            self.path = Some(Path::Proximal {
+            self.path = Some(Method::Proximal {
                 outer: pr.outer,
                 inner: pr.inner,
                 warm: false,
@@ -242,7 +242,7 @@ impl Solver {
                 s,
             };
         }
-        self.path = Some(Path::Barrier);
+        self.path = Some(Method::Barrier);
         // The barrier path needs the orthogonalised rows.
         let s = setup(p, Variant::default());
         match max_margin(p, &s) {
@@ -252,7 +252,7 @@ impl Solver {
     }
 
     /// `max-margin` under [`Solver::solve`].
-    pub(super) fn solve_max_margin(&mut self, p: &ContactProblem) -> Result<Solution, Error> {
+    pub(super) fn solve_max_margin(&mut self, p: &ContactProblem) -> Result<FootWrenches, Error> {
         let theta = 1.0 / p.safety_factor;
         match self.margin(p) {
             Margin::NoFoot => {
@@ -260,7 +260,7 @@ impl Solver {
                     self.path = None;
                     return Err(Error::NoContact);
                 }
-                Ok(Solution {
+                Ok(FootWrenches {
                     feet: [FootResult::default(); MAX_FEET],
                     residual: p.required,
                     line_moment: None,
@@ -282,7 +282,7 @@ impl Solver {
                     return Err(Error::Solver);
                 }
                 let (feet, residual) = results(p, &s, &x);
-                Ok(Solution {
+                Ok(FootWrenches {
                     feet,
                     residual,
                     line_moment: line_moment(p, &s),
@@ -294,7 +294,7 @@ impl Solver {
     }
 }
 
-/// The robot's safety factor `s*` alone (the [`Objective::MaxMargin`]
+/// The robot's safety factor `s*` alone (the [`Distribution::MaxMargin`]
 /// program), whatever the problem's own safety factor: `Ok(None)` when no
 /// holding force would do (the balance has no solution, or resting feet
 /// cannot hold it). A cold call of [`Solver::safety_factor`] (the proximal
@@ -302,7 +302,7 @@ impl Solver {
 ///
 /// Fails with [`Error::NonFinite`] or [`Error::Parameter`] for bad input.
 ///
-/// [`Objective::MaxMargin`]: crate::Objective::MaxMargin
+/// [`Distribution::MaxMargin`]: crate::Distribution::MaxMargin
 pub fn safety_factor(p: &ContactProblem) -> Result<Option<SafetyFactor>, Error> {
     Solver::new().safety_factor(p)
 }

@@ -6,12 +6,12 @@
 
 use super::barrier::{GAP, Kind, meets, phase1, program};
 use super::fall::{classify, unbalanced};
-use super::problem::{ContactProblem, FootResult, Objective, SafetyFactor, Solution};
+use super::problem::{ContactProblem, Distribution, FootResult, FootWrenches, SafetyFactor};
 use super::setup::{
     Factor, Setup, Variant, check, feet_on, foot_sets, line_moment, results, setup, setup_rows,
     setup_with,
 };
-use super::{MAX_FEET, Path, Solver};
+use super::{MAX_FEET, Method, Solver};
 use crate::fast;
 use crate::program::Vec6;
 use crate::{Error, Vec3};
@@ -20,7 +20,7 @@ impl Solver {
     /// `min-norm` by the Newton method from the previous multipliers
     /// alone, with no factorisation of the balance: `None` (nothing
     /// changed) when there are none or it does not converge.
-    fn warm_min_norm(&mut self, p: &ContactProblem) -> Option<Solution> {
+    fn warm_min_norm(&mut self, p: &ContactProblem) -> Option<FootWrenches> {
         self.warm?;
         let s = setup_rows(p, Variant::default(), Factor::None);
         if s.n == 0 {
@@ -37,7 +37,7 @@ impl Solver {
         if !meets(&prog, &nt.x) {
             return None;
         }
-        self.path = Some(Path::Newton {
+        self.path = Some(Method::Newton {
             steps: nt.steps,
             warm: true,
         });
@@ -47,7 +47,7 @@ impl Solver {
         let iterative = !meets(&prog, &(s.ln.rows.transpose() * nt.lambda));
         self.active = iterative;
         let (feet, residual) = results(p, &s, &nt.x);
-        Some(Solution {
+        Some(FootWrenches {
             feet,
             residual,
             line_moment: line_moment(p, &s),
@@ -92,47 +92,47 @@ impl Solver {
     pub(super) fn solve_inner(
         &mut self,
         p: &ContactProblem,
-        objective: Objective,
-    ) -> Result<Solution, Error> {
+        objective: Distribution,
+    ) -> Result<FootWrenches, Error> {
         check(p)?;
-        if objective == Objective::MinTorque {
+        if objective == Distribution::MinTorque {
             return Err(Error::TorqueData);
         }
-        if objective == Objective::MaxMargin {
+        if objective == Distribution::MaxMargin {
             return self.solve_max_margin(p);
         }
-        if objective == Objective::MinNorm
+        if objective == Distribution::MinNorm
             && self.active
             && self.feet == feet_on(p)
             && let Some(sol) = self.warm_min_norm(p)
         {
             return Ok(sol);
         }
-        let mut s = setup_with(p, Variant::default(), objective == Objective::MinNorm);
+        let mut s = setup_with(p, Variant::default(), objective == Distribution::MinNorm);
         if s.n == 0 {
             if p.required.force.norm() + p.required.moment.norm() > 0.0 {
                 return Err(Error::NoContact);
             }
-            self.path = Some(Path::Trivial);
-            return Ok(Solution {
+            self.path = Some(Method::Trivial);
+            return Ok(FootWrenches {
                 feet: [FootResult::default(); MAX_FEET],
                 residual: p.required,
                 line_moment: None,
-                safety_factor: (objective == Objective::MaxMargin)
+                safety_factor: (objective == Distribution::MaxMargin)
                     .then_some(SafetyFactor::Unlimited),
                 iterative: false,
             });
         }
         if let Some(fall) = unbalanced(p, &s) {
-            self.path = Some(Path::Trivial);
+            self.path = Some(Method::Trivial);
             return Err(Error::Falls(fall));
         }
         let theta = 1.0 / p.safety_factor;
         let (x, iterative, margin) = match objective {
-            Objective::MinNorm => {
+            Distribution::MinNorm => {
                 let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
                 if meets(&prog, &s.ln.x) {
-                    self.path = Some(Path::ClosedForm);
+                    self.path = Some(Method::ClosedForm);
                     let l = s.ln.lambda;
                     self.store(&s, &l);
                     self.active = false;
@@ -143,7 +143,7 @@ impl Solver {
                     let nt =
                         fast::newton(&s.ln.rows, &s.ln.rows_b, &sets, warm.unwrap_or(s.ln.lambda));
                     if nt.converged && meets(&prog, &nt.x) {
-                        self.path = Some(Path::Newton {
+                        self.path = Some(Method::Newton {
                             steps: nt.steps,
                             warm: warm.is_some(),
                         });
@@ -152,7 +152,7 @@ impl Solver {
                         (nt.x, true, None)
                     } else {
                         self.warm = None;
-                        self.path = Some(Path::Barrier);
+                        self.path = Some(Method::Barrier);
                         // The barrier path needs the orthogonalised rows.
                         s = setup(p, Variant::default());
                         let prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
@@ -166,14 +166,14 @@ impl Solver {
                     }
                 }
             }
-            Objective::MinTorque => return Err(Error::TorqueData),
-            Objective::MaxMargin => return self.solve_max_margin(p),
+            Distribution::MinTorque => return Err(Error::TorqueData),
+            Distribution::MaxMargin => return self.solve_max_margin(p),
         };
         if !x.iter().all(|v| v.is_finite()) {
             return Err(Error::Solver);
         }
         let (feet, residual) = results(p, &s, &x);
-        Ok(Solution {
+        Ok(FootWrenches {
             feet,
             residual,
             line_moment: line_moment(p, &s),

@@ -7,11 +7,11 @@
 
 use super::barrier::{GAP, Kind, meets, phase1, program};
 use super::fall::{classify, unbalanced};
-use super::problem::{ContactProblem, LegTorque, Objective, Solution};
+use super::problem::{ContactProblem, Distribution, FootWrenches, LegTorque};
 use super::setup::{
     Factor, Setup, Variant, check, feet_on, foot_sets, line_moment, results, setup, setup_rows,
 };
-use super::{MAX_FEET, Path, Solver};
+use super::{MAX_FEET, Method, Solver};
 use crate::fast_torque;
 use crate::program::{MatN, NV, Program, Rows, Vec6, VecN};
 use crate::{Error, Real};
@@ -47,7 +47,7 @@ fn torque_map(s: &Setup, legs: &[LegTorque; MAX_FEET]) -> (Rows, Vec6, Real) {
 }
 
 /// Shares the required wrench among the feet under `min-torque`
-/// ([`Objective::MinTorque`]): the support legs' joint torques `tau_i =
+/// ([`Distribution::MinTorque`]): the support legs' joint torques `tau_i =
 /// tau0_i - J_i^T f_t,i - [1, 1]^T m_iz` as small as possible in the sum of
 /// squares, then the `min-norm` cost as small as possible among those (the
 /// out-of-plane block costs no motor torque: it takes its minimum norm),
@@ -70,7 +70,7 @@ fn torque_map(s: &Setup, legs: &[LegTorque; MAX_FEET]) -> (Rows, Vec6, Real) {
 pub fn solve_min_torque(
     p: &ContactProblem,
     legs: &[LegTorque; MAX_FEET],
-) -> Result<Solution, Error> {
+) -> Result<FootWrenches, Error> {
     Solver::new().solve_min_torque(p, legs)
 }
 
@@ -80,7 +80,7 @@ pub fn solve_min_torque(
 pub fn solve_min_torque_barrier(
     p: &ContactProblem,
     legs: &[LegTorque; MAX_FEET],
-) -> Result<Solution, Error> {
+) -> Result<FootWrenches, Error> {
     Solver::new().min_torque_inner(p, legs, false)
 }
 
@@ -93,7 +93,7 @@ impl Solver {
     /// Like [`solve_min_torque`], started from the previous call's
     /// multipliers when a limit was active there and the same feet are on
     /// the surface (the Newton method on the balance and torque
-    /// multipliers, `docs/stability.md`, section 4); [`Solver::last_path`]
+    /// multipliers, `docs/stability.md`, section 4); [`Solver::last_method`]
     /// tells the path. Allocates nothing.
     ///
     /// # Errors
@@ -102,7 +102,7 @@ impl Solver {
         &mut self,
         p: &ContactProblem,
         legs: &[LegTorque; MAX_FEET],
-    ) -> Result<Solution, Error> {
+    ) -> Result<FootWrenches, Error> {
         self.path = None;
         let r = self.min_torque_inner(p, legs, true);
         if r.is_err() {
@@ -120,7 +120,7 @@ impl Solver {
         &mut self,
         p: &ContactProblem,
         legs: &[LegTorque; MAX_FEET],
-    ) -> Option<Solution> {
+    ) -> Option<FootWrenches> {
         let s = setup_rows(p, Variant::default(), Factor::None);
         if s.n == 0 {
             return None;
@@ -142,7 +142,7 @@ impl Solver {
         if !meets(&prog, &nt.x) {
             return None;
         }
-        self.path = Some(Path::Newton {
+        self.path = Some(Method::Newton {
             steps: nt.steps,
             warm: true,
         });
@@ -153,7 +153,7 @@ impl Solver {
             true,
         );
         let (feet, residual) = results(p, &s, &nt.x);
-        Some(Solution {
+        Some(FootWrenches {
             feet,
             residual,
             line_moment: line_moment(p, &s),
@@ -184,7 +184,7 @@ impl Solver {
         {
             return None;
         }
-        self.path = Some(Path::Newton {
+        self.path = Some(Method::Newton {
             steps: nt.steps,
             warm: warm.is_some(),
         });
@@ -204,7 +204,7 @@ impl Solver {
         p: &ContactProblem,
         legs: &[LegTorque; MAX_FEET],
         newton: bool,
-    ) -> Result<Solution, Error> {
+    ) -> Result<FootWrenches, Error> {
         check(p)?;
         for (f, l) in p.feet.iter().zip(legs) {
             if f.in_contact
@@ -225,12 +225,12 @@ impl Solver {
         }
         let s = setup(p, Variant::default());
         if s.n == 0 {
-            let r = Solver::new().solve(p, Objective::MinNorm);
-            self.path = r.is_ok().then_some(Path::Trivial);
+            let r = Solver::new().solve(p, Distribution::MinNorm);
+            self.path = r.is_ok().then_some(Method::Trivial);
             return r;
         }
         if let Some(fall) = unbalanced(p, &s) {
-            self.path = Some(Path::Trivial);
+            self.path = Some(Method::Trivial);
             return Err(Error::Falls(fall));
         }
         let theta = 1.0 / p.safety_factor;
@@ -275,7 +275,7 @@ impl Solver {
         let x0 = program(p, &s, Variant::default(), Kind::MinNorm { theta }).project(&x0);
         let mut prog = program(p, &s, Variant::default(), Kind::MinNorm { theta });
         let (x, iterative) = if meets(&prog, &x0) {
-            self.path = Some(Path::ClosedForm);
+            self.path = Some(Method::ClosedForm);
             self.torque.active = false;
             (x0, false)
         } else if let Some(x) = newton
@@ -284,7 +284,7 @@ impl Solver {
         {
             (x, true)
         } else {
-            self.path = Some(Path::Barrier);
+            self.path = Some(Method::Barrier);
             self.torque.nu = None;
             self.torque.active = false;
             for k in 0..NV {
@@ -308,7 +308,7 @@ impl Solver {
             return Err(Error::Solver);
         }
         let (feet, residual) = results(p, &s, &x);
-        Ok(Solution {
+        Ok(FootWrenches {
             feet,
             residual,
             line_moment: line_moment(p, &s),

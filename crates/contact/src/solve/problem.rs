@@ -1,8 +1,8 @@
 //! The contact problem at one instant and its solution: the feet
 //! ([`Foot`]), the problem ([`ContactProblem`]), the objectives
-//! ([`Objective`]), `min-torque`'s legs ([`LegTorque`]), the safety factor
+//! ([`Distribution`]), `min-torque`'s legs ([`LegTorque`]), the safety factor
 //! ([`SafetyFactor`]) and the per-foot results ([`FootResult`],
-//! [`Solution`]) (`docs/stability.md`, section 4).
+//! [`FootWrenches`]) (`docs/stability.md`, section 4).
 
 use crate::{Contact, Matrix2, Real, Vec2, Vec3, Wrench3};
 
@@ -36,16 +36,17 @@ pub struct ContactProblem {
     pub safety_factor: Real,
 }
 
-/// How the required wrench is shared among the feet.
+/// How the required wrench is distributed among the feet (the config's
+/// `surface.objective`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
-pub enum Objective {
+pub enum Distribution {
     /// The least squares of the foot wrenches, `sum |f_i|^2 + |m_i|^2 /
     /// l_i^2` (today's `min-norm` for ideal point feet).
     #[default]
     MinNorm,
     /// The largest safety factor: minimise `t` with the holding forces
-    /// scaled by `t`; the solution carries [`Solution::safety_factor`].
+    /// scaled by `t`; the solution carries [`FootWrenches::safety_factor`].
     MaxMargin,
     /// The smallest sum of the support legs' squared joint torques, then
     /// the smallest `min-norm` cost among those (lexicographic): needs each
@@ -57,6 +58,25 @@ pub enum Objective {
     /// [`Error::TorqueData`]: crate::Error::TorqueData
     MinTorque,
 }
+
+impl tripod_geometry::Named for Distribution {
+    const ALL: &'static [Self] = &[
+        Distribution::MinNorm,
+        Distribution::MaxMargin,
+        Distribution::MinTorque,
+    ];
+    const WHAT: &'static str = "wrench distribution";
+    /// `min-norm`, `max-margin` or `min-torque`, as `surface.objective`
+    /// spells it.
+    fn name(&self) -> &'static str {
+        match self {
+            Distribution::MinNorm => "min-norm",
+            Distribution::MaxMargin => "max-margin",
+            Distribution::MinTorque => "min-torque",
+        }
+    }
+}
+tripod_geometry::named_str_impls!(Distribution);
 
 /// What `min-torque` needs of one support leg (`tripod_dynamics::FootInput`'s
 /// data).
@@ -110,7 +130,7 @@ pub struct FootResult {
 
 /// The distribution of the required wrench among the feet.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Solution {
+pub struct FootWrenches {
     /// Per foot; zero for feet off the surface.
     pub feet: [FootResult; MAX_FEET],
     /// The required wrench minus what the feet supply (about the origin):
@@ -120,7 +140,7 @@ pub struct Solution {
     /// about the support line (`u . M(p_a)`, `u` from the lower-index foot
     /// to the other), N m.
     pub line_moment: Option<Real>,
-    /// `s*`, under [`Objective::MaxMargin`] only.
+    /// `s*`, under [`Distribution::MaxMargin`] only.
     pub safety_factor: Option<SafetyFactor>,
     /// Whether a limit was active (the barrier path ran); `false` when the
     /// closed form met every limit.

@@ -1,7 +1,7 @@
 //! The solve allocates nothing (counted per thread by `allocation-counter`).
 
 use crate::common::*;
-use tripod_contact::{Foot, Objective, Vec3, solve};
+use tripod_contact::{Distribution, Foot, Vec3, solve};
 
 #[test]
 fn solve_allocates_nothing() {
@@ -18,12 +18,12 @@ fn solve_allocates_nothing() {
     ];
     // Set-up: the first calls (nothing is cached, but be fair to lazies).
     for p in &cases {
-        let _ = solve(p, Objective::MinNorm);
+        let _ = solve(p, Distribution::MinNorm);
     }
     let mut iterative = 0;
     let allocations = allocation_counter::measure(|| {
         for p in &cases {
-            for o in [Objective::MinNorm, Objective::MaxMargin] {
+            for o in [Distribution::MinNorm, Distribution::MaxMargin] {
                 match solve(p, o) {
                     Ok(s) => iterative += usize::from(s.iterative),
                     Err(e) => {
@@ -41,7 +41,7 @@ fn solve_allocates_nothing() {
 
 #[test]
 fn warm_solver_and_min_torque_allocate_nothing() {
-    use tripod_contact::{LegTorque, Matrix2, Path, Solver, solve_min_torque};
+    use tripod_contact::{LegTorque, Matrix2, Method, Solver, solve_min_torque};
     let c = cup(0.01, 3.5, 0.5);
     let feet = [
         foot(-0.1, -0.02, c),
@@ -65,17 +65,17 @@ fn warm_solver_and_min_torque_allocate_nothing() {
     let (mut torque_newton, mut torque_warm) = (0, 0);
     let allocations = allocation_counter::measure(|| {
         for p in &ticks {
-            let _ = std::hint::black_box(solver.solve(p, Objective::MinNorm));
+            let _ = std::hint::black_box(solver.solve(p, Distribution::MinNorm));
             warm += usize::from(matches!(
-                solver.last_path(),
-                Some(Path::Newton { warm: true, .. })
+                solver.last_method(),
+                Some(Method::Newton { warm: true, .. })
             ));
             if let Ok(s) = solve_min_torque(p, &legs) {
                 torque_iterative += usize::from(s.iterative);
             }
             let _ = std::hint::black_box(torque_solver.solve_min_torque(p, &legs));
-            match torque_solver.last_path() {
-                Some(Path::Newton { warm, .. }) => {
+            match torque_solver.last_method() {
+                Some(Method::Newton { warm, .. }) => {
                     torque_newton += 1;
                     torque_warm += usize::from(warm);
                 }
@@ -96,8 +96,8 @@ fn warm_solver_and_min_torque_allocate_nothing() {
     torque_solver.reset();
     let _ = torque_solver.solve_min_torque(&ticks[0], &legs);
     assert!(matches!(
-        torque_solver.last_path(),
-        Some(Path::Newton { warm: false, .. })
+        torque_solver.last_method(),
+        Some(Method::Newton { warm: false, .. })
     ));
     assert!(
         torque_warm >= ticks.len() - 1,
@@ -107,7 +107,7 @@ fn warm_solver_and_min_torque_allocate_nothing() {
 
 #[test]
 fn warm_max_margin_allocates_nothing() {
-    use tripod_contact::{Path, Solver};
+    use tripod_contact::{Method, Solver};
     let c = cup(0.01, 3.5, 0.5);
     let feet = [
         foot(-0.1, -0.02, c),
@@ -125,15 +125,15 @@ fn warm_max_margin_allocates_nothing() {
     let mut warm = 0;
     let allocations = allocation_counter::measure(|| {
         for p in &ticks {
-            let _ = std::hint::black_box(solver.solve(p, Objective::MaxMargin));
+            let _ = std::hint::black_box(solver.solve(p, Distribution::MaxMargin));
             warm += usize::from(matches!(
-                solver.last_path(),
-                Some(Path::Proximal { warm: true, .. })
+                solver.last_method(),
+                Some(Method::Proximal { warm: true, .. })
             ));
             let _ = std::hint::black_box(sampler.safety_factor(p));
             warm += usize::from(matches!(
-                sampler.last_path(),
-                Some(Path::Proximal { warm: true, .. })
+                sampler.last_method(),
+                Some(Method::Proximal { warm: true, .. })
             ));
         }
     })

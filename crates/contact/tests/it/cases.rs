@@ -4,8 +4,8 @@
 use crate::common::*;
 use proptest::prelude::*;
 use tripod_contact::{
-    Contact, Error, FallMode, Foot, Objective, Quantity, Real, SafetyFactor, Vec2, Vec3, Wrench3,
-    safety_factor, solve,
+    Contact, Distribution, Error, FallMode, Foot, Quantity, Real, SafetyFactor, Vec2, Vec3,
+    Wrench3, safety_factor, solve,
 };
 
 /// The closed form of docs/stability.md section 7: per cup, the holding
@@ -42,7 +42,7 @@ fn hand_case_two_cups() {
             holding / need
         );
         // The max-margin wrenches: per cup S * need of holding force.
-        let sol = solve(&p, Objective::MaxMargin).unwrap();
+        let sol = solve(&p, Distribution::MaxMargin).unwrap();
         for i in 0..2 {
             let got = sol.feet[i].required_holding;
             assert!(
@@ -63,7 +63,7 @@ fn hand_case_two_cups() {
             ],
             1.5,
         );
-        let Err(Error::Falls(fall)) = solve(&short, Objective::MinNorm) else {
+        let Err(Error::Falls(fall)) = solve(&short, Distribution::MinNorm) else {
             panic!("holds with 99 % of the holding force it needs");
         };
         let mode = if h / r > 1.0 / mu {
@@ -85,7 +85,7 @@ fn hand_case_two_cups() {
             ],
             1.5,
         );
-        let sol = solve(&enough, Objective::MinNorm).unwrap();
+        let sol = solve(&enough, Distribution::MinNorm).unwrap();
         assert!(worst_violation(&enough, &sol) <= 1e-9);
     }
 }
@@ -100,7 +100,7 @@ fn two_point_feet_tip_when_the_centre_of_mass_is_off_the_wall() {
         ];
         let req = weight(0.5, Vec3::new(0.0, 0.05, 0.04), WALL);
         let p = problem(req, feet, 1.5);
-        match solve(&p, Objective::MinNorm) {
+        match solve(&p, Distribution::MinNorm) {
             Err(Error::Falls(f)) => {
                 assert_eq!(f.mode, FallMode::Tip);
                 assert_eq!(f.quantity, Quantity::Moment);
@@ -113,7 +113,7 @@ fn two_point_feet_tip_when_the_centre_of_mass_is_off_the_wall() {
         assert_eq!(safety_factor(&p).unwrap(), None);
         // At h = 0 it stands.
         let flat = problem(weight(0.5, Vec3::new(0.0, 0.05, 0.0), WALL), feet, 1.5);
-        let s = solve(&flat, Objective::MinNorm).unwrap();
+        let s = solve(&flat, Distribution::MinNorm).unwrap();
         let (ef, em) = balance_error(&flat, &s);
         assert!(ef < 1e-12 && em < 1e-12);
         assert!(worst_violation(&flat, &s) <= 1e-12);
@@ -125,7 +125,7 @@ fn two_point_feet_tip_when_the_centre_of_mass_is_off_the_wall() {
         [foot(0.0, -0.1, c), foot(0.0, 0.1, c), Foot::default()],
         1.5,
     );
-    let s = solve(&p, Objective::MinNorm).unwrap();
+    let s = solve(&p, Distribution::MinNorm).unwrap();
     assert!(s.line_moment.unwrap().abs() < 1e-15);
     assert!(worst_violation(&p, &s) <= 1e-9);
 }
@@ -158,7 +158,7 @@ proptest! {
         let rest = Contact::point(0.0, 0.6).unwrap();
         let feet = [foot(tri[0].x, tri[0].y, rest), foot(tri[1].x, tri[1].y, rest), foot(tri[2].x, tri[2].y, rest)];
         let p = problem(weight(1.0, Vec3::new(cx, cy, h), FLOOR), feet, 1.5);
-        let r = solve(&p, Objective::MinNorm);
+        let r = solve(&p, Distribution::MinNorm);
         if d > 0.0 {
             let s = r.expect("stands over the support");
             prop_assert!(worst_violation(&p, &s) <= 1e-9);
@@ -233,7 +233,7 @@ proptest! {
         prop_assume!(want.residual.force.norm() + want.residual.moment.abs() < 1e-9);
         let feet = [0, 1, 2].map(|i| Foot { position: pos[i], contact: Contact::IDEAL_POINT, in_contact: support[i] });
         let p = problem(Wrench3 { force: Vec3::new(fx, fy, 0.0), moment: Vec3::new(0.0, 0.0, mz) }, feet, 1.5);
-        let s = solve(&p, Objective::MinNorm).unwrap();
+        let s = solve(&p, Distribution::MinNorm).unwrap();
         prop_assert!(!s.iterative);
         for i in 0..3 {
             let f = s.feet[i].force;
@@ -259,7 +259,7 @@ fn ceiling_needs_the_holding_force_to_carry_the_weight() {
         feet,
         2.0,
     );
-    let s = solve(&p, Objective::MinNorm).unwrap();
+    let s = solve(&p, Distribution::MinNorm).unwrap();
     for f in &s.feet {
         assert!((f.normal + 0.6 * 9.81 / 3.0).abs() < 1e-9);
         assert!((f.required_holding - 2.0 * 0.6 * 9.81 / 3.0).abs() < 1e-9);
@@ -275,7 +275,7 @@ fn ceiling_needs_the_holding_force_to_carry_the_weight() {
         ],
         2.0,
     );
-    match solve(&p, Objective::MinNorm) {
+    match solve(&p, Distribution::MinNorm) {
         Err(Error::Falls(f)) => {
             assert_eq!(f.mode, FallMode::PullOff, "{f}");
             assert!((f.required - 2.0 * 0.6 * 9.81 / 3.0).abs() < 1e-6, "{f}");
@@ -291,19 +291,19 @@ fn bad_input_is_an_error() {
     let mut p = problem(weight(0.3, Vec3::new(0.0, 0.0, 0.01), WALL), feet, 1.5);
     p.required.force.x = Real::NAN;
     assert!(matches!(
-        solve(&p, Objective::MinNorm),
+        solve(&p, Distribution::MinNorm),
         Err(Error::NonFinite { .. })
     ));
     let mut p = problem(weight(0.3, Vec3::new(0.0, 0.0, 0.01), WALL), feet, 1.5);
     p.feet[1].position.y = Real::NAN;
     assert!(matches!(
-        solve(&p, Objective::MaxMargin),
+        solve(&p, Distribution::MaxMargin),
         Err(Error::NonFinite { .. })
     ));
     p.feet[1].position.y = 0.0;
     p.safety_factor = 0.5;
     assert!(matches!(
-        solve(&p, Objective::MinNorm),
+        solve(&p, Distribution::MinNorm),
         Err(Error::Parameter { .. })
     ));
     assert!(Contact::point(Real::NAN, 0.5).is_err());
@@ -312,14 +312,14 @@ fn bad_input_is_an_error() {
     // min-torque needs the legs' data.
     let ok = problem(weight(0.3, Vec3::new(0.0, 0.0, 0.01), WALL), feet, 1.5);
     assert!(matches!(
-        solve(&ok, Objective::MinTorque),
+        solve(&ok, Distribution::MinTorque),
         Err(Error::TorqueData)
     ));
     let none = [Foot::default(); 3];
     assert!(matches!(
         solve(
             &problem(weight(0.3, Vec3::zeros(), WALL), none, 1.5),
-            Objective::MinNorm
+            Distribution::MinNorm
         ),
         Err(Error::NoContact)
     ));

@@ -1,8 +1,8 @@
 //! Helpers: problems, an independent check of the limits, the balance.
 
 use tripod_contact::{
-    Body, Contact, ContactProblem, Foot, Holding, Real, Solution, SuctionCup, Vec2, Vec3, Wrench3,
-    required_wrench,
+    Body, Contact, ContactProblem, Foot, FootWrenches, Holding, Real, SuctionCup, Vec2, Vec3,
+    Wrench3, required_wrench,
 };
 
 pub const WALL: Vec3 = Vec3::new(0.0, -9.81, 0.0);
@@ -48,7 +48,7 @@ pub fn problem(required: Wrench3, feet: [Foot; 3], s: Real) -> ContactProblem {
 }
 
 /// What the solution's feet supply, about the origin, recomputed here.
-pub fn supplied(p: &ContactProblem, s: &Solution) -> Wrench3 {
+pub fn supplied(p: &ContactProblem, s: &FootWrenches) -> Wrench3 {
     let mut w = Wrench3::ZERO;
     for (f, r) in p.feet.iter().zip(&s.feet) {
         if !f.in_contact {
@@ -63,7 +63,7 @@ pub fn supplied(p: &ContactProblem, s: &Solution) -> Wrench3 {
 }
 
 /// The balance residual, N and N m, recomputed independently.
-pub fn balance_error(p: &ContactProblem, s: &Solution) -> (Real, Real) {
+pub fn balance_error(p: &ContactProblem, s: &FootWrenches) -> (Real, Real) {
     let w = supplied(p, s);
     (
         (w.force - p.required.force).norm(),
@@ -73,7 +73,7 @@ pub fn balance_error(p: &ContactProblem, s: &Solution) -> (Real, Real) {
 
 /// The largest violation of any foot's limits, N or N m (<= 0 when all
 /// hold), from the contact's published parameters, not the solver's.
-pub fn worst_violation(p: &ContactProblem, s: &Solution) -> Real {
+pub fn worst_violation(p: &ContactProblem, s: &FootWrenches) -> Real {
     let mut worst: Real = Real::NEG_INFINITY;
     for (f, r) in p.feet.iter().zip(&s.feet) {
         if !f.in_contact {

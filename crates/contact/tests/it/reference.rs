@@ -10,7 +10,7 @@ use clarabel::solver::{
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use tripod_contact::{
-    Body, Contact, ContactProblem, Error, Foot, LegTorque, MIN_TORQUE_DELTA, Matrix2, Objective,
+    Body, Contact, ContactProblem, Distribution, Error, Foot, LegTorque, MIN_TORQUE_DELTA, Matrix2,
     Real, SafetyFactor, Vec2, Vec3, required_wrench, safety_factor, solve, solve_min_torque,
 };
 
@@ -78,7 +78,7 @@ fn balance(p: &ContactProblem, l: &Layout) -> (DMatrix<Real>, DVector<Real>) {
 
 /// clarabel on the same program: the unknowns (forces and moments, N and
 /// N m) and `t`, or `None` if it reports infeasibility.
-fn clarabel(p: &ContactProblem, objective: Objective) -> Option<(Vec<Real>, Real)> {
+fn clarabel(p: &ContactProblem, objective: Distribution) -> Option<(Vec<Real>, Real)> {
     clarabel_with(p, objective, None)
 }
 
@@ -110,7 +110,7 @@ fn torque_parts(p: &ContactProblem, legs: &[LegTorque; 3]) -> (DMatrix<Real>, DV
 /// G w|^2 + (delta / 2) min-norm`).
 fn clarabel_with(
     p: &ContactProblem,
-    objective: Objective,
+    objective: Distribution,
     legs: Option<&[LegTorque; 3]>,
 ) -> Option<(Vec<Real>, Real)> {
     let l = Layout::new(p);
@@ -128,7 +128,7 @@ fn clarabel_with(
         rows.push(row);
         b.push(b_bal[r]);
     }
-    let margin = objective == Objective::MaxMargin;
+    let margin = objective == Distribution::MaxMargin;
     if !margin {
         let mut row = vec![0.0; nt];
         row[n] = 1.0;
@@ -248,7 +248,7 @@ fn clarabel_with(
     }
 }
 
-fn unknowns(p: &ContactProblem, s: &tripod_contact::Solution) -> Vec<Real> {
+fn unknowns(p: &ContactProblem, s: &tripod_contact::FootWrenches) -> Vec<Real> {
     let l = Layout::new(p);
     l.vars
         .iter()
@@ -262,14 +262,14 @@ fn unknowns(p: &ContactProblem, s: &tripod_contact::Solution) -> Vec<Real> {
 /// The KKT conditions of min-norm at the solution: stationarity
 /// `grad = A' lambda + sum alpha_j grad g_j` over the active limits `g_j >=
 /// 0`, `alpha_j >= 0`, solved here by least squares.
-fn kkt_residual(p: &ContactProblem, s: &tripod_contact::Solution) -> Option<(Real, Real)> {
+fn kkt_residual(p: &ContactProblem, s: &tripod_contact::FootWrenches) -> Option<(Real, Real)> {
     kkt_residual_with(p, s, None)
 }
 
 /// The KKT check of min-norm, or of min-torque's program with `legs`.
 fn kkt_residual_with(
     p: &ContactProblem,
-    s: &tripod_contact::Solution,
+    s: &tripod_contact::FootWrenches,
     legs: Option<&[LegTorque; 3]>,
 ) -> Option<(Real, Real)> {
     let l = Layout::new(p);
@@ -407,8 +407,8 @@ proptest! {
 
     #[test]
     fn min_norm_meets_its_limits_kkt_and_clarabel(p in problem_strategy()) {
-        let ours = solve(&p, Objective::MinNorm);
-        let reference = clarabel(&p, Objective::MinNorm);
+        let ours = solve(&p, Distribution::MinNorm);
+        let reference = clarabel(&p, Distribution::MinNorm);
         match ours {
             Ok(s) => {
                 let (ef, em) = balance_error(&p, &s);
@@ -443,7 +443,7 @@ proptest! {
                 // clarabel must not find a clearly feasible program: accept
                 // only the boundary (its max-margin t within 1e-6 of 1/S).
                 if reference.is_some() {
-                    let t = clarabel(&p, Objective::MaxMargin).map(|(_, t)| t);
+                    let t = clarabel(&p, Distribution::MaxMargin).map(|(_, t)| t);
                     prop_assert!(t.is_some_and(|t| (t * p.safety_factor - 1.0).abs() < 1e-6),
                         "we fall, clarabel holds (t = {t:?})");
                 }
@@ -455,7 +455,7 @@ proptest! {
     #[test]
     fn max_margin_agrees_with_clarabel(p in problem_strategy()) {
         let ours = safety_factor(&p).unwrap();
-        let reference = clarabel(&p, Objective::MaxMargin).map(|(_, t)| t);
+        let reference = clarabel(&p, Distribution::MaxMargin).map(|(_, t)| t);
         match (ours, reference) {
             (Some(SafetyFactor::Finite(s)), Some(t)) => {
                 prop_assert!((1.0 / s - t).abs() < 1e-6 * (1.0 + t), "t ours {} clarabel {t}", 1.0 / s);
@@ -465,7 +465,7 @@ proptest! {
             (None, Some(t)) => prop_assert!(t > 1e2, "we find no margin, clarabel t = {t}"),
             (o, r) => prop_assert!(false, "ours {o:?} clarabel {r:?}"),
         }
-        if let Ok(s) = solve(&p, Objective::MaxMargin) {
+        if let Ok(s) = solve(&p, Distribution::MaxMargin) {
             prop_assert!(worst_violation(&p, &s) <= 1e-9);
             let (ef, em) = balance_error(&p, &s);
             prop_assert!(ef < 1e-9 && em < 1e-9);
@@ -505,11 +505,11 @@ fn kkt_check_survives_clustered_singular_values() {
         ],
         safety_factor: 1.0,
     };
-    let s = solve(&p, Objective::MinNorm).unwrap();
+    let s = solve(&p, Distribution::MinNorm).unwrap();
     let (res, neg) = kkt_residual(&p, &s).expect("no apex");
     assert!(res < 1e-12, "stationarity {res}");
     assert_eq!(neg, 0.0);
-    let (x, _) = clarabel(&p, Objective::MinNorm).unwrap();
+    let (x, _) = clarabel(&p, Distribution::MinNorm).unwrap();
     let d = unknowns(&p, &s)
         .iter()
         .zip(&x)
@@ -526,7 +526,7 @@ fn kkt_check_survives_clustered_singular_values() {
 fn newton_solves_every_feasible_limit_active_problem() {
     use proptest::strategy::ValueTree;
     use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-    use tripod_contact::{Path, Solver};
+    use tripod_contact::{Method, Solver};
     let mut runner = TestRunner::new_with_rng(
         Config::default(),
         TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]),
@@ -537,17 +537,17 @@ fn newton_solves_every_feasible_limit_active_problem() {
     for _ in 0..2000 {
         let p = strategy.new_tree(&mut runner).unwrap().current();
         let mut solver = Solver::new();
-        match solver.solve(&p, Objective::MinNorm) {
-            Ok(s) => match solver.last_path() {
-                Some(Path::Newton { steps, .. }) => {
+        match solver.solve(&p, Distribution::MinNorm) {
+            Ok(s) => match solver.last_method() {
+                Some(Method::Newton { steps, .. }) => {
                     newton += 1;
                     steps_max = steps_max.max(steps);
                     // A warm start from the same problem's solution, then
                     // a nearby problem, warm and cold.
-                    let again = solver.solve(&p, Objective::MinNorm).unwrap();
+                    let again = solver.solve(&p, Distribution::MinNorm).unwrap();
                     assert!(matches!(
-                        solver.last_path(),
-                        Some(Path::Newton { warm: true, .. })
+                        solver.last_method(),
+                        Some(Method::Newton { warm: true, .. })
                     ));
                     let d = (0..3).fold(0.0, |m: Real, i| {
                         m.max((again.feet[i].force - s.feet[i].force).norm())
@@ -556,8 +556,8 @@ fn newton_solves_every_feasible_limit_active_problem() {
                     let mut q = p;
                     q.required.force *= 1.001;
                     q.required.moment *= 1.001;
-                    if let Ok(w) = solver.solve(&q, Objective::MinNorm) {
-                        let c = solve(&q, Objective::MinNorm).unwrap();
+                    if let Ok(w) = solver.solve(&q, Distribution::MinNorm) {
+                        let c = solve(&q, Distribution::MinNorm).unwrap();
                         let d = (0..3).fold(0.0, |m: Real, i| {
                             m.max((w.feet[i].force - c.feet[i].force).norm())
                                 .max((w.feet[i].moment - c.feet[i].moment).norm())
@@ -565,7 +565,7 @@ fn newton_solves_every_feasible_limit_active_problem() {
                         assert!(d < 1e-9, "warm and cold differ by {d}");
                     }
                 }
-                Some(Path::ClosedForm) => closed += 1,
+                Some(Method::ClosedForm) => closed += 1,
                 other => {
                     barrier += 1;
                     eprintln!("{other:?} for {p:?}");
@@ -614,7 +614,7 @@ proptest! {
     #[test]
     fn min_torque_meets_its_limits_kkt_and_clarabel(p in problem_strategy(), legs in legs_strategy()) {
         let ours = solve_min_torque(&p, &legs);
-        let reference = clarabel_with(&p, Objective::MinTorque, Some(&legs));
+        let reference = clarabel_with(&p, Distribution::MinTorque, Some(&legs));
         match ours {
             Ok(s) => {
                 let (ef, em) = balance_error(&p, &s);
@@ -651,7 +651,7 @@ proptest! {
             }
             Err(Error::Falls(_)) => {
                 if reference.is_some() {
-                    let t = clarabel(&p, Objective::MaxMargin).map(|(_, t)| t);
+                    let t = clarabel(&p, Distribution::MaxMargin).map(|(_, t)| t);
                     prop_assert!(t.is_some_and(|t| (t * p.safety_factor - 1.0).abs() < 1e-6),
                         "we fall, clarabel holds (t = {t:?})");
                 }
@@ -671,7 +671,7 @@ proptest! {
 fn max_margin_takes_the_proximal_path() {
     use proptest::strategy::ValueTree;
     use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-    use tripod_contact::{Path, Solver, safety_factor_by_barrier};
+    use tripod_contact::{Method, Solver, safety_factor_by_barrier};
     let mut runner = TestRunner::new_with_rng(
         Config::default(),
         TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]),
@@ -691,16 +691,16 @@ fn max_margin_takes_the_proximal_path() {
         let p = strategy.new_tree(&mut runner).unwrap().current();
         let mut solver = Solver::new();
         let ours = t_of(solver.safety_factor(&p).unwrap());
-        let path = solver.last_path();
+        let path = solver.last_method();
         let by_barrier = t_of(safety_factor_by_barrier(&p).unwrap());
         match path {
-            Some(Path::Proximal { outer, inner, .. }) => {
+            Some(Method::Proximal { outer, inner, .. }) => {
                 fast += 1;
                 outer_max = outer_max.max(outer);
                 inner_max = inner_max.max(inner);
                 (outer_sum, inner_sum) = (outer_sum + outer, inner_sum + inner);
             }
-            Some(Path::Barrier) => {
+            Some(Method::Barrier) => {
                 barrier += 1;
                 eprintln!("barrier: case {case}: t {by_barrier:?}");
             }
@@ -715,18 +715,20 @@ fn max_margin_takes_the_proximal_path() {
         worst_barrier = worst_barrier.max(d);
         assert!(d < 1e-6, "case {case}: t {t} barrier {tb}");
         if case % 4 == 0 {
-            let tc = clarabel(&p, Objective::MaxMargin).map(|(_, t)| t).unwrap();
+            let tc = clarabel(&p, Distribution::MaxMargin)
+                .map(|(_, t)| t)
+                .unwrap();
             let d = (t - tc).abs() / (1.0 + tc);
             worst_clarabel = worst_clarabel.max(d);
             assert!(d < 1e-6, "case {case}: t {t} clarabel {tc}");
         }
-        if !matches!(path, Some(Path::Proximal { .. })) {
+        if !matches!(path, Some(Method::Proximal { .. })) {
             continue;
         }
         // The solution at the problem's own safety factor when it holds.
         let mut q = p;
         q.safety_factor = (1.0 / t.max(1e-9)).clamp(1.0, 1e9);
-        if let Ok(s) = solver.solve(&q, Objective::MaxMargin) {
+        if let Ok(s) = solver.solve(&q, Distribution::MaxMargin) {
             assert!(worst_violation(&q, &s) <= 1e-9, "case {case}");
             let (ef, em) = balance_error(&q, &s);
             assert!(ef < 1e-9 && em < 1e-9, "case {case}: balance {ef} {em}");
@@ -741,9 +743,9 @@ fn max_margin_takes_the_proximal_path() {
         q.required.force *= 1.001;
         q.required.moment *= 1.001;
         let warm = t_of(solver.safety_factor(&q).unwrap());
-        if let Some(Path::Proximal {
+        if let Some(Method::Proximal {
             outer, warm: true, ..
-        }) = solver.last_path()
+        }) = solver.last_method()
         {
             warm_outer_max = warm_outer_max.max(outer);
         }
@@ -805,7 +807,7 @@ proptest! {
 /// the barrier method and clarabel.
 #[test]
 fn max_margin_with_resting_and_ideal_feet() {
-    use tripod_contact::{Path, Solver, safety_factor_by_barrier};
+    use tripod_contact::{Method, Solver, safety_factor_by_barrier};
     let rest = Contact::point(0.0, 0.6).unwrap();
     let c = cup(0.01, 10.0, 0.5);
     let tri = [(-0.1, -0.08), (0.12, -0.05), (0.0, 0.12)];
@@ -881,7 +883,7 @@ fn max_margin_with_resting_and_ideal_feet() {
     for (name, p, want) in cases {
         let mut solver = Solver::new();
         let ours = solver.safety_factor(&p).unwrap();
-        let path = solver.last_path();
+        let path = solver.last_method();
         let barrier = safety_factor_by_barrier(&p).unwrap();
         let t_of = |s: Option<SafetyFactor>| match s {
             Some(SafetyFactor::Finite(s)) => Some(1.0 / s),
@@ -889,7 +891,7 @@ fn max_margin_with_resting_and_ideal_feet() {
             None => None,
         };
         let (t, tb) = (t_of(ours), t_of(barrier));
-        let tc = clarabel(&p, Objective::MaxMargin).map(|(_, t)| t);
+        let tc = clarabel(&p, Distribution::MaxMargin).map(|(_, t)| t);
         eprintln!("{name}: ours {t:?} ({path:?}), barrier {tb:?}, clarabel {tc:?}");
         match want {
             None => assert!(t.is_none() && tb.is_none(), "{name}"),
@@ -909,10 +911,13 @@ fn max_margin_with_resting_and_ideal_feet() {
                     "{name}: {t} clarabel {tc}"
                 );
                 assert!(
-                    matches!(path, Some(Path::Proximal { .. }) | Some(Path::ClosedForm)),
+                    matches!(
+                        path,
+                        Some(Method::Proximal { .. }) | Some(Method::ClosedForm)
+                    ),
                     "{name}: {path:?}"
                 );
-                if let Ok(s) = solve(&p, Objective::MaxMargin) {
+                if let Ok(s) = solve(&p, Distribution::MaxMargin) {
                     assert!(worst_violation(&p, &s) <= 1e-9, "{name}");
                     let (ef, em) = balance_error(&p, &s);
                     assert!(ef < 1e-9 && em < 1e-9, "{name}: balance {ef} {em}");
@@ -933,7 +938,7 @@ fn max_margin_with_resting_and_ideal_feet() {
 fn min_torque_newton_agrees_with_the_barrier_and_clarabel() {
     use proptest::strategy::ValueTree;
     use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-    use tripod_contact::{Path, Solver, solve_min_torque_barrier};
+    use tripod_contact::{Method, Solver, solve_min_torque_barrier};
     let mut runner = TestRunner::new_with_rng(
         Config::default(),
         TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]),
@@ -951,12 +956,12 @@ fn min_torque_newton_agrees_with_the_barrier_and_clarabel() {
             falls += 1;
             continue;
         };
-        let steps = match solver.last_path() {
-            Some(Path::Newton { steps, warm }) => {
+        let steps = match solver.last_method() {
+            Some(Method::Newton { steps, warm }) => {
                 assert!(!warm);
                 steps
             }
-            Some(Path::ClosedForm) => {
+            Some(Method::ClosedForm) => {
                 closed += 1;
                 assert!(!s.iterative);
                 continue;
@@ -983,7 +988,8 @@ fn min_torque_newton_agrees_with_the_barrier_and_clarabel() {
             assert!(neg > -1e-6, "negative multiplier {neg}");
         }
         let b = solve_min_torque_barrier(&p, &legs).expect("the barrier method fails");
-        let (x, _) = clarabel_with(&p, Objective::MinTorque, Some(&legs)).expect("clarabel fails");
+        let (x, _) =
+            clarabel_with(&p, Distribution::MinTorque, Some(&legs)).expect("clarabel fails");
         let (g, t0, w) = torque_parts(&p, &legs);
         let l = Layout::new(&p);
         let cost = |v: &[Real]| -> Real {
@@ -1019,8 +1025,8 @@ fn min_torque_newton_agrees_with_the_barrier_and_clarabel() {
         // Warm: the same problem again, then a nearby one (warm against cold).
         let again = solver.solve_min_torque(&p, &legs).unwrap();
         warm += usize::from(matches!(
-            solver.last_path(),
-            Some(Path::Newton { warm: true, .. })
+            solver.last_method(),
+            Some(Method::Newton { warm: true, .. })
         ));
         let d = (0..3).fold(0.0, |m: Real, i| {
             m.max((again.feet[i].force - s.feet[i].force).norm())

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 use tripod_config::RobotConfig;
-use tripod_plot::{FILE_NAMES, Options, Output};
+use tripod_plot::{FILE_NAMES, Output, PictureOptions};
 use tripod_record::{Run, Sample, Settings};
 use tripod_sim::{Controller, Tick, TickData};
 
@@ -69,8 +69,8 @@ fn tmp_dir(name: &str) -> PathBuf {
     d
 }
 
-fn quick_options() -> Options {
-    let mut o = Options::default();
+fn quick_options() -> PictureOptions {
+    let mut o = PictureOptions::default();
     o.workspace_grid = 60;
     o
 }
