@@ -2,3 +2,4 @@
 
 mod gait_fixture;
 mod motor_paper;
+mod run_loop;
