@@ -106,8 +106,16 @@ fn a_fall_stops_the_run_or_is_marked() {
     let mut worst = RunStability::new(cfg.stability.as_ref().unwrap());
     let ran = study.run(100.0, Contacts::Mark, &mut [&mut worst]).unwrap();
     assert_eq!(ran.falling, worst.falling_samples);
-    assert!(ran.falling > 0 && ran.falling < ran.samples);
-    assert!(worst.first_fall.as_deref().unwrap().starts_with("t = 0.000 s, stage 1"));
+    // Point feet on two feet tip at every sample: each one is observed.
+    assert_eq!(ran.falling, ran.samples);
+    assert_eq!(worst.samples, ran.samples);
+    assert!(
+        worst
+            .first_fall
+            .as_deref()
+            .unwrap()
+            .starts_with("t = 0.000 s, stage 1")
+    );
 }
 
 /// The loop with the contact analysis and the statistics allocates nothing
