@@ -71,7 +71,7 @@ pub(crate) fn simulate_into(
     });
     let mut progress = |f: &Frame<'_>| -> Result<(), Error> {
         if let Some(bar) = &bar
-            && f.index % 4096 == 0
+            && f.index.is_multiple_of(4096)
         {
             bar.set_position(f.index as u64);
         }

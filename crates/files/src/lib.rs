@@ -1,9 +1,16 @@
 //! Everything tripod writes goes through here: one atomic writer for
 //! single files ([`write_output`], [`AtomicFile`]), the run folder as one
 //! unit ([`RunFolder`]), SIGINT/SIGTERM handling ([`install_signal_handlers`]),
-//! the answer on stdout ([`emit`]), and the one escaping function for text
-//! that reaches a terminal ([`escape`]). The guarantees are in docs/cli.md,
-//! "Files and folders".
+//! and the answer on stdout ([`emit`], [`json`]). Text that reaches a
+//! terminal is escaped by `tripod_config::fmt::terminal`, not here. The
+//! guarantees are in docs/cli.md, "Files and folders".
+//!
+//! A crate of its own (it knows nothing of the robot) so that the `tripod`
+//! command and the Python package to come write the same way; its
+//! dependencies: `signal-hook` (SIGINT and SIGTERM as an iterator on a
+//! thread, telling which signal came), `rustix` (`access(2)`: an output
+//! folder is writable, checked before a long run without creating a file),
+//! `serde_json` (the answers' JSON).
 //!
 //! # Single files
 //! A path the user gives (`-o`, `--out`, `tripod init FILE`) is looked at
@@ -44,7 +51,7 @@
 //!
 //! # Signals
 //! [`install_signal_handlers`] (called by the binary, not by the library's
-//! [`tripod::run`]) turns SIGINT and SIGTERM into a flag that every write
+//! `tripod::run`) turns SIGINT and SIGTERM into a flag that every write
 //! through this module checks: the command stops at its next write, its
 //! temporaries and staging folder are removed as the error unwinds, and the
 //! process exits with 130 (SIGINT) or 143 (SIGTERM). A command that writes

@@ -14,7 +14,7 @@
 //! - the caller's own (a progress bar, the controls export of
 //!   `tripod-export`).
 //!
-//! On runs stand the studies: [`simulate`], [`check`], [`fastest`], the
+//! On runs stand the studies: [`simulate`], [`check`], [`fastest()`], the
 //! grid of config edits of a sweep ([`sweep`]) and the designs of an
 //! optimisation ([`optimize`]). Each returns typed results (serialisable as
 //! the commands' JSON) and their text; none prints, writes a file or exits:

@@ -610,6 +610,10 @@ pub struct OptimizeJson {
     pub files: Vec<String>,
 }
 
+/// A range's value in the config as given (`None`: the key is absent) and
+/// the search's start.
+pub type Start = (Option<Real>, Real);
+
 /// The search problem of `vary` on `doc`: the ranges in order (each
 /// started at the config's value, clamped into its bounds, or the middle),
 /// then the choices; with each range's config value and start. `context`
@@ -621,7 +625,7 @@ pub fn problem(
     doc: &Document,
     vary: &[Vary],
     context: impl Fn(usize, Error) -> Error,
-) -> Result<(Problem, Vec<(Option<Real>, Real)>), Error> {
+) -> Result<(Problem, Vec<Start>), Error> {
     // The problem: ranges in order, then choices.
     let mut problem = Problem::new();
     let mut starts = Vec::new();
@@ -711,7 +715,7 @@ pub struct Search<'a> {
 pub fn search(
     s: &Search<'_>,
     problem: &Problem,
-    starts: &[(Option<Real>, Real)],
+    starts: &[Start],
     stop: &(dyn Fn() -> bool + Sync),
     progress: impl FnMut(&tripod_optimize::Progress),
 ) -> Result<Optimised, Error> {
