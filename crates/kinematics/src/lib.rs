@@ -41,7 +41,7 @@ mod robot;
 
 pub use leg::{Branch, IkSolution, JointAngles, JointLimit, JointRates, Leg, LegParams, LegPose};
 pub use robot::{BranchChoice, LinkPoint, ReachableRegion, Robot, RobotPose, WorkspaceRule};
-pub use tripod_geometry::{Named, Real, Vec2, Vec3};
+pub use tripod_geometry::{LEGS, Named, Real, Vec2, Vec3};
 
 /// Errors of this crate. Each names the leg (1-based, as in the paper).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

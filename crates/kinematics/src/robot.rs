@@ -2,7 +2,7 @@
 //! branch selection.
 
 use crate::{Branch, Error, JointAngles, JointRates, Leg, LegPose};
-use tripod_geometry::{Named, Real, Vec2, Vec3, cross};
+use tripod_geometry::{LEGS, Named, Real, Vec2, Vec3, cross};
 
 /// Which point of a leg a check is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -88,9 +88,9 @@ struct Sector {
 /// cannot overlap, whatever the other legs do.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
-    legs: [Leg; 3],
+    legs: [Leg; LEGS],
     workspace: WorkspaceRule,
-    sectors: [Sector; 3],
+    sectors: [Sector; LEGS],
 }
 
 /// The whole robot's points in the world frame, m.
@@ -99,11 +99,11 @@ pub struct RobotPose {
     /// The CG (trunk centroid).
     pub body: Vec3,
     /// The hips.
-    pub hips: [Vec3; 3],
+    pub hips: [Vec3; LEGS],
     /// The knees.
-    pub knees: [Vec3; 3],
+    pub knees: [Vec3; LEGS],
     /// The feet (on the wall when the body is at height `h`).
-    pub feet: [Vec3; 3],
+    pub feet: [Vec3; LEGS],
 }
 
 /// A leg's reachable region on one branch, sampled on a grid in the body frame.
@@ -142,7 +142,7 @@ impl Robot {
     ///
     /// Fails when the mounting angles are not distinct or a leg's sector is
     /// not narrower than 180 deg, or the workspace margins are negative.
-    pub fn new(legs: [Leg; 3], workspace: WorkspaceRule) -> Result<Self, Error> {
+    pub fn new(legs: [Leg; LEGS], workspace: WorkspaceRule) -> Result<Self, Error> {
         use std::f64::consts::{PI, TAU};
         if !(workspace.clearance.is_finite() && workspace.clearance >= 0.0) {
             return Err(Error::WorkspaceRule {
@@ -162,10 +162,10 @@ impl Robot {
             });
         }
         let angle = |i: usize| legs[i].params().mount.rem_euclid(TAU);
-        let gaps: [(Real, usize, Real, usize); 3] = std::array::from_fn(|i| {
+        let gaps: [(Real, usize, Real, usize); LEGS] = std::array::from_fn(|i| {
             // Gaps to the next leg counter-clockwise and clockwise.
             let (mut ccw_gap, mut ccw_leg, mut cw_gap, mut cw_leg) = (TAU, i, TAU, i);
-            for j in (0..3).filter(|&j| j != i) {
+            for j in (0..LEGS).filter(|&j| j != i) {
                 let g = (angle(j) - angle(i)).rem_euclid(TAU);
                 if g < ccw_gap {
                     ccw_gap = g;
@@ -179,7 +179,7 @@ impl Robot {
             }
             (ccw_gap, ccw_leg, cw_gap, cw_leg)
         });
-        let mut out = Vec::with_capacity(3);
+        let mut out = Vec::with_capacity(LEGS);
         for (i, &(ccw_gap, ccw_leg, cw_gap, cw_leg)) in gaps.iter().enumerate() {
             // Every gap between neighbouring mounts under 180 deg: the side
             // lines then close a triangle around the centroid, and every
@@ -202,7 +202,7 @@ impl Robot {
                 ccw_leg,
             });
         }
-        let sectors: [Sector; 3] = out.try_into().expect("three sectors");
+        let sectors: [Sector; LEGS] = out.try_into().expect("one sector per leg");
         Ok(Self {
             legs,
             workspace,
@@ -211,7 +211,7 @@ impl Robot {
     }
 
     /// The legs; index 0 is leg 1.
-    pub fn legs(&self) -> &[Leg; 3] {
+    pub fn legs(&self) -> &[Leg; LEGS] {
         &self.legs
     }
 
@@ -222,7 +222,7 @@ impl Robot {
 
     /// The trunk's corners in the body frame, m: where adjacent legs' side
     /// lines meet (an equilateral triangle of side `a` for the paper's robot).
-    pub fn trunk_corners(&self) -> [Vec2; 3] {
+    pub fn trunk_corners(&self) -> [Vec2; LEGS] {
         std::array::from_fn(|i| {
             let j = self.sectors[i].ccw_leg;
             let (ni, nj) = (self.legs[i].mount_dir(), self.legs[j].mount_dir());
@@ -257,7 +257,7 @@ impl Robot {
             .fold(Real::INFINITY, Real::min)
     }
 
-    /// Checks the pose `q` of leg `i` (index 0..3) against the workspace rule.
+    /// Checks the pose `q` of leg `i` (index 0..LEGS) against the workspace rule.
     pub fn check_pose(&self, i: usize, q: JointAngles) -> Result<(), Error> {
         use std::f64::consts::PI;
         let leg = &self.legs[i];
@@ -419,7 +419,7 @@ impl Robot {
 
     /// Whole-robot forward kinematics: the CG at `world_p_body` and the
     /// joint angles of the three legs give every point in the world frame.
-    pub fn pose(&self, world_p_body: Vec3, q: &[JointAngles; 3]) -> RobotPose {
+    pub fn pose(&self, world_p_body: Vec3, q: &[JointAngles; LEGS]) -> RobotPose {
         let lift = |p: Vec2, z: Real| Vec3::new(world_p_body.x + p.x, world_p_body.y + p.y, z);
         let z = world_p_body.z;
         RobotPose {
@@ -439,7 +439,7 @@ impl Robot {
         &self,
         world_p_body: Vec3,
         heading: Real,
-        q: &[JointAngles; 3],
+        q: &[JointAngles; LEGS],
     ) -> RobotPose {
         if heading == 0.0 {
             return self.pose(world_p_body, q);

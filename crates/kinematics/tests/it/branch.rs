@@ -5,7 +5,7 @@ use crate::common::{hip_offset, paper_robot, paper_workspace, rotate};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use tripod_kinematics::{
-    Branch, BranchChoice, Error, JointAngles, JointLimit, Leg, LegParams, Real, Robot, Vec2,
+    Branch, BranchChoice, Error, JointAngles, JointLimit, LEGS, Leg, LegParams, Real, Robot, Vec2,
 };
 
 /// Clearance of leg `i` of the paper's robot at `q`, written out: the least,
@@ -79,7 +79,7 @@ fn check_auto(robot: &Robot, i: usize, target: Vec2) -> Result<(), TestCaseError
 
 /// A foot inside leg `i`'s reach annulus (paper lengths).
 fn paper_target() -> impl Strategy<Value = (usize, Vec2)> {
-    (0..3usize, 0.02..0.1f64, -PI..PI).prop_map(|(i, rho, psi)| {
+    (0..LEGS, 0.02..0.1f64, -PI..PI).prop_map(|(i, rho, psi)| {
         let m = [30.0f64, 150.0, 270.0][i].to_radians();
         let hip = Vec2::new(m.cos(), m.sin()) * hip_offset();
         (i, hip + Vec2::new(psi.cos(), psi.sin()) * rho)
@@ -105,12 +105,12 @@ fn random_robot() -> impl Strategy<Value = Robot> {
                 Just(g1),
                 Just(g2),
                 0.0..0.1f64,
-                prop::array::uniform3((0.01..0.1f64, 0.01..0.1f64)),
+                prop::array::uniform::<_, LEGS>((0.01..0.1f64, 0.01..0.1f64)),
             )
         })
         .prop_map(|(m0, g1, g2, r, lengths)| {
             let mounts = [m0, m0 + g1, m0 + g1 + g2];
-            let legs: [Leg; 3] = std::array::from_fn(|k| {
+            let legs: [Leg; LEGS] = std::array::from_fn(|k| {
                 Leg::new(LegParams {
                     id: k + 1,
                     mount: mounts[k],
@@ -132,7 +132,7 @@ fn random_robot() -> impl Strategy<Value = Robot> {
 proptest! {
     /// `clearance_of` is the clearance written out from the paper's geometry.
     #[test]
-    fn clearance_of_matches_independent_clearance(i in 0..3usize, q2 in -PI..PI, q3 in -PI..PI) {
+    fn clearance_of_matches_independent_clearance(i in 0..LEGS, q2 in -PI..PI, q3 in -PI..PI) {
         let got = paper_robot().clearance_of(i, [q2, q3]);
         let want = paper_clearance(i, [q2, q3]);
         prop_assert!((got - want).abs() < 1e-12, "{got} vs {want}");
@@ -146,7 +146,7 @@ proptest! {
     #[test]
     fn auto_rule_holds_on_random_robots(
         robot in random_robot(),
-        i in 0..3usize,
+        i in 0..LEGS,
         f in 0.0..=1.0f64,
         psi in -PI..PI,
     ) {
@@ -191,7 +191,7 @@ fn sector_bounds(robot: &Robot, i: usize) -> (Real, Real) {
         .map(|l| l.params().mount.rem_euclid(2.0 * PI))
         .collect();
     let ahead = |j: usize| (m[j] - m[i]).rem_euclid(2.0 * PI);
-    let others: Vec<usize> = (0..3).filter(|&j| j != i).collect();
+    let others: Vec<usize> = (0..LEGS).filter(|&j| j != i).collect();
     let ccw_gap = others
         .iter()
         .map(|&j| ahead(j))
@@ -209,7 +209,7 @@ proptest! {
     /// bisectors to the neighbouring mounts, and the trunk corners lie on
     /// both adjacent side lines and enclose the centroid.
     #[test]
-    fn sectors_and_corners_of_random_robots(robot in random_robot(), i in 0..3usize, q2 in -PI..PI, q3 in -PI..PI) {
+    fn sectors_and_corners_of_random_robots(robot in random_robot(), i in 0..LEGS, q2 in -PI..PI, q3 in -PI..PI) {
         let leg = &robot.legs()[i];
         let (cw, ccw) = sector_bounds(&robot, i);
         let q = [q2, q3];
@@ -239,7 +239,7 @@ proptest! {
     /// `Robot::margin` is positive where `Robot::solve` (IK and
     /// `check_pose`) accepts the foot and negative where it refuses it.
     #[test]
-    fn margin_sign_is_check_pose(i in 0..3usize, x in -0.2f64..0.2, y in -0.2f64..0.2, positive in any::<bool>()) {
+    fn margin_sign_is_check_pose(i in 0..LEGS, x in -0.2f64..0.2, y in -0.2f64..0.2, positive in any::<bool>()) {
         let r = paper_robot();
         let branch = if positive { Branch::Positive } else { Branch::Negative };
         let p = Vec2::new(x, y);

@@ -2,7 +2,7 @@
 
 use proptest::prelude::*;
 use std::f64::consts::PI;
-use tripod_kinematics::{JointLimit, Leg, LegParams, Real, Robot, Vec2, WorkspaceRule};
+use tripod_kinematics::{JointLimit, LEGS, Leg, LegParams, Real, Robot, Vec2, WorkspaceRule};
 
 /// The paper's trunk side `a`, m.
 pub const SIDE: Real = 0.12;
@@ -65,7 +65,7 @@ pub fn paper_robot() -> Robot {
 }
 
 /// The initial feet relative to the CG (Section 5), m.
-pub fn paper_feet() -> [Vec2; 3] {
+pub fn paper_feet() -> [Vec2; LEGS] {
     [
         Vec2::new(0.09, 0.05),
         Vec2::new(-0.09, 0.05),

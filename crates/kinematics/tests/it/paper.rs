@@ -8,9 +8,9 @@ use crate::common::{
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use tripod_geometry::math::nalgebra::Vector3;
-use tripod_kinematics::{Branch, BranchChoice, JointAngles, Real, Vec2, Vec3};
+use tripod_kinematics::{Branch, BranchChoice, JointAngles, LEGS, Real, Vec2, Vec3};
 
-const MOUNTS_DEG: [Real; 3] = [30.0, 150.0, 270.0];
+const MOUNTS_DEG: [Real; LEGS] = [30.0, 150.0, 270.0];
 
 fn mount(i: usize) -> Real {
     MOUNTS_DEG[i].to_radians()
@@ -67,7 +67,7 @@ fn slack(i: usize, q: JointAngles) -> Real {
 
 /// A foot target around leg `i`'s hip, a little beyond the annulus both ways.
 fn around_hip() -> impl Strategy<Value = (usize, Vec2)> {
-    (0..3usize, 0.015..0.105f64, -PI..PI)
+    (0..LEGS, 0.015..0.105f64, -PI..PI)
         .prop_map(|(i, rho, psi)| (i, hip(i) + Vec2::new(psi.cos(), psi.sin()) * rho))
 }
 
@@ -165,7 +165,7 @@ proptest! {
             Branch::Negative => Branch::Positive,
         };
         let turned = rotate(target, 2.0 * PI / 3.0);
-        let next = (i + 1) % 3;
+        let next = (i + 1) % LEGS;
         let mirrored = Vec2::new(-target.x, target.y);
         let mirror_leg = [1, 0, 2][i];
         let ties = expected_feasible(i, target, b).is_none()
@@ -187,16 +187,16 @@ proptest! {
 fn trunk_corners_form_an_equilateral_triangle_with_hips_at_side_midpoints() {
     let robot = paper_robot();
     let c = robot.trunk_corners();
-    for k in 0..3 {
-        let side = (c[k] - c[(k + 1) % 3]).norm();
+    for k in 0..LEGS {
+        let side = (c[k] - c[(k + 1) % LEGS]).norm();
         assert!((side - SIDE).abs() < 1e-12, "side {k}: {side}");
         // The circumradius of the trunk is a / sqrt 3.
         assert!((c[k].norm() - SIDE / 3f64.sqrt()).abs() < 1e-12);
     }
     for (i, leg) in robot.legs().iter().enumerate() {
         assert!((leg.hip() - hip(i)).norm() < 1e-15);
-        let at_midpoint = (0..3).any(|k| {
-            let mid = (c[k] + c[(k + 1) % 3]) / 2.0;
+        let at_midpoint = (0..LEGS).any(|k| {
+            let mid = (c[k] + c[(k + 1) % LEGS]) / 2.0;
             (mid - leg.hip()).norm() < 1e-12
         });
         assert!(at_midpoint, "hip {} is at no side midpoint of {c:?}", i + 1);
@@ -216,7 +216,7 @@ fn trunk_corners_form_an_equilateral_triangle_with_hips_at_side_midpoints() {
 fn workspace_regions_are_non_empty_and_agree_with_solve_and_the_independent_rule() {
     let robot = paper_robot();
     let n = 41;
-    for i in 0..3 {
+    for i in 0..LEGS {
         for b in Branch::BOTH {
             let region = robot.reachable_region(i, b, n);
             assert_eq!((region.leg, region.branch), (i + 1, b));
@@ -299,7 +299,7 @@ fn leg2_region_is_leg1_mirrored_with_branches_swapped() {
 fn robot_pose_matches_the_dh_chains() {
     let robot = paper_robot();
     let body = Vec3::new(0.3, -1.2, H);
-    let q: [JointAngles; 3] = [[0.3, 1.2], [-0.7, -2.0], [1.1, 0.4]];
+    let q: [JointAngles; LEGS] = [[0.3, 1.2], [-0.7, -2.0], [1.1, 0.4]];
     let pose = robot.pose(body, &q);
     assert_eq!(pose.body, body);
     for (i, (leg, qi)) in robot.legs().iter().zip(&q).enumerate() {
