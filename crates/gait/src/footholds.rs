@@ -4,6 +4,7 @@
 //! disc around the nominal one, and the footholds chosen.
 
 use crate::{Error, Gait, Real, Vec2};
+use tripod_geometry::LEGS;
 use tripod_trajectory::Lspb;
 
 /// How many samples of a support period the foothold search evaluates.
@@ -39,18 +40,18 @@ impl Gait {
 
     /// The centre of the search disc of leg `i`'s (index) foothold after
     /// its swing `n` (0-based): where the foot lands relative to the trunk
-    /// as in the straight gait, `b(t) + R(psi(t)) (f0 - b0) + T(s) (2 - k)
-    /// stroke / 3` at the landing time `t`, with `k` the leg's swing slot
+    /// as in the straight gait, `b(t) + R(psi(t)) (f0 - b0) + T(s) (LEGS - 1 - k)
+    /// stroke / LEGS` at the landing time `t`, with `k` the leg's swing slot
     /// (gait.md "Footholds"). On a straight line with a fixed heading it is
     /// the given foothold `f0 + (n + 1) stroke T`.
     pub fn nominal_foothold(&self, i: usize, n: usize) -> Vec2 {
         let rel0 = self.start.feet[i] - self.start.body.xy();
         let advance = self.body_speed * self.params.cycle_time;
-        let t_land = ((3 * n + self.slot[i] + 1) as Real * self.stage_time).min(self.duration());
+        let t_land = ((LEGS * n + self.slot[i] + 1) as Real * self.stage_time).min(self.duration());
         let (pp, h) = self.body_at(t_land);
         let (sn, cs) = h.psi.sin_cos();
         let rel = Vec2::new(cs * rel0.x - sn * rel0.y, sn * rel0.x + cs * rel0.y);
-        let ahead = advance * (2.0 - self.slot[i] as Real) / 3.0;
+        let ahead = advance * ((LEGS - 1) as Real - self.slot[i] as Real) / LEGS as Real;
         pp.p + rel + pp.tangent * ahead
     }
 
@@ -58,14 +59,15 @@ impl Gait {
     pub(crate) fn choose_footholds(&mut self, radius: Real) -> Result<(), Error> {
         use std::f64::consts::TAU;
         let end = self.duration();
-        for i in 0..3 {
+        for i in 0..LEGS {
             let mut margins = Vec::with_capacity(self.cycles);
             for n in 0..self.cycles {
-                let g = 3 * n + self.slot[i];
+                let g = LEGS * n + self.slot[i];
                 let t_land = (g + 1) as Real * self.stage_time;
                 // Its support period lasts until it lifts off again, after
                 // the next swing's transfer.
-                let t_next = (t_land + 2.0 * self.stage_time + self.transfer).min(end);
+                let t_next =
+                    (t_land + (LEGS - 1) as Real * self.stage_time + self.transfer).min(end);
                 let nominal = self.nominal_foothold(i, n);
                 let lift = self.footholds[i][n];
                 let score = |f: Vec2| self.foothold_margin(i, lift, f, t_land, t_next);

@@ -33,6 +33,7 @@
 //! tripod-config loads into these same types), one cycle:
 //! ```
 //! use tripod_gait::{Gait, GaitMode, GaitParams, GaitSample, Start, Vec2, Vec3};
+//! use tripod_geometry::LEGS;
 //! use tripod_kinematics::{BranchChoice, JointLimit, Leg, LegParams, Robot, WorkspaceRule};
 //! let deg = |d: f64| d.to_radians();
 //! let limits = [
@@ -50,7 +51,7 @@
 //! let start = Start {
 //!     body: Vec3::new(0.0, 0.0, 0.05),
 //!     feet: [Vec2::new(0.09, 0.05), Vec2::new(-0.09, 0.05), Vec2::new(0.01, -0.11)],
-//!     branches: [BranchChoice::Auto; 3],
+//!     branches: [BranchChoice::Auto; LEGS],
 //! };
 //! let params = GaitParams {
 //!     mode: GaitMode::FixedFeet,

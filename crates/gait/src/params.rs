@@ -3,6 +3,7 @@
 //! ([`PathPlan`], [`Footholds`]) and the start ([`Start`]).
 
 use crate::{Heading, Named, Path, Real, Vec2, Vec3};
+use tripod_geometry::LEGS;
 use tripod_kinematics::BranchChoice;
 
 /// How joints move between the stage-boundary poses.
@@ -34,10 +35,10 @@ pub struct GaitParams {
     pub mode: GaitMode,
     /// Stroke `Delta y` of one cycle: how far the body and each foot advance, m.
     pub stroke: Real,
-    /// Duration `Delta t` of one cycle (three stages), s.
+    /// Duration `Delta t` of one cycle (`LEGS` stages, one swing each), s.
     pub cycle_time: Real,
-    /// Which leg swings in each stage (indices 0..3, a permutation).
-    pub swing_order: [usize; 3],
+    /// Which leg swings in each stage (indices 0..LEGS, a permutation).
+    pub swing_order: [usize; LEGS],
     /// LSPB blend factor `K > 1`.
     pub blend_k: Real,
     /// Unit direction of the body's path in the world frame (the straight
@@ -51,7 +52,7 @@ pub struct GaitParams {
     /// transfer"): all three feet on the wall while the leaving foot's load
     /// weight ramps 1 -> 0 and the foot that landed at the stage's start
     /// ramps 0 -> 1; the swing runs in the rest of the stage. 0: the
-    /// paper's instant switch. Allowed: `0 <= transfer_time < cycle_time / 3`.
+    /// paper's instant switch. Allowed: `0 <= transfer_time < cycle_time / LEGS`.
     pub transfer_time: Real,
 }
 
@@ -98,7 +99,7 @@ pub struct Start {
     /// The CG in the world frame, m.
     pub body: Vec3,
     /// The feet on the wall in the world frame, m (z = 0).
-    pub feet: [Vec2; 3],
+    pub feet: [Vec2; LEGS],
     /// How each leg's IK branch is chosen.
-    pub branches: [BranchChoice; 3],
+    pub branches: [BranchChoice; LEGS],
 }

@@ -4,6 +4,7 @@
 //! number of cycles ([`Gait::planned_cycles`]).
 
 use crate::{Along, Error, Footholds, GaitMode, GaitParams, Heading, Path, Real, Start, Vec2};
+use tripod_geometry::LEGS;
 use tripod_kinematics::{Branch, JointAngles, Robot};
 use tripod_trajectory::Lspb;
 
@@ -14,20 +15,21 @@ pub struct Gait {
     pub(crate) params: GaitParams,
     pub(crate) start: Start,
     pub(crate) cycles: usize,
-    pub(crate) branches: [Branch; 3],
+    pub(crate) branches: [Branch; LEGS],
     pub(crate) stage_time: Real,
     /// The load-transfer time at the start of each stage, s.
     pub(crate) transfer: Real,
     /// The time a swing lasts: `stage_time - transfer`, s.
     pub(crate) swing_time: Real,
     /// The slot (stage) in which each leg swings.
-    pub(crate) slot: [usize; 3],
+    pub(crate) slot: [usize; LEGS],
     /// The swing foot's distance along its path in a stage.
     pub(crate) swing_path: Lspb,
-    /// Joint profiles per stage, leg and joint (the `paper` mode).
-    pub(crate) joint_paths: [[[Lspb; 2]; 3]; 3],
-    /// IK poses at the four stage boundaries of a cycle.
-    pub(crate) boundary: [[JointAngles; 3]; 4],
+    /// Joint profiles per stage, leg and joint (the `paper` mode); a stage is
+    /// one leg's swing, so there are `LEGS` stages.
+    pub(crate) joint_paths: [[[Lspb; 2]; LEGS]; LEGS],
+    /// IK poses at the `LEGS + 1` stage boundaries of a cycle.
+    pub(crate) boundary: [[JointAngles; LEGS]; LEGS + 1],
     /// The CG's path.
     pub(crate) path: Path,
     /// The trunk's heading along it.
@@ -37,12 +39,12 @@ pub struct Gait {
     /// The CG's speed along the path, m/s (0 on the spot).
     pub(crate) body_speed: Real,
     /// Footholds of each leg: the start's foot, then one per swing.
-    pub(crate) footholds: [Vec<Vec2>; 3],
+    pub(crate) footholds: [Vec<Vec2>; LEGS],
     /// Each swing's unit direction and its distance profile, per leg.
-    pub(crate) swings: [Vec<(Vec2, Lspb)>; 3],
+    pub(crate) swings: [Vec<(Vec2, Lspb)>; LEGS],
     /// The smallest workspace margin of each chosen foothold over its
     /// swing and support period (auto footholds only), m.
-    pub(crate) foothold_margins: [Vec<Real>; 3],
+    pub(crate) foothold_margins: [Vec<Real>; LEGS],
 }
 
 /// The most cycles [`Gait::planned_cycles`] gives (a longer path is
@@ -90,9 +92,9 @@ impl Gait {
                 allowed: "a unit vector",
             });
         }
-        let mut seen = [false; 3];
+        let mut seen = [false; LEGS];
         for &l in &p.swing_order {
-            if l > 2 || seen[l] {
+            if l >= LEGS || seen[l] {
                 return Err(Error::Parameter {
                     name: "gait.swing_order",
                     value: l as Real + 1.0,
@@ -101,11 +103,12 @@ impl Gait {
             }
             seen[l] = true;
         }
-        let mut slot = [0; 3];
+        let mut slot = [0; LEGS];
         for (k, &l) in p.swing_order.iter().enumerate() {
             slot[l] = k;
         }
-        let stage_time = p.cycle_time / 3.0;
+        // One stage per leg: each stage is one leg's swing.
+        let stage_time = p.cycle_time / LEGS as Real;
         let transfer = p.transfer_time;
         if !(transfer.is_finite() && transfer >= 0.0 && transfer < stage_time) {
             return Err(Error::Parameter {
@@ -175,7 +178,7 @@ impl Gait {
         }
         let line_dir = path.start_direction();
         let rel0 = |i: usize| start.feet[i] - start.body.xy();
-        let mut branches = [Branch::Positive; 3];
+        let mut branches = [Branch::Positive; LEGS];
         for (i, b) in branches.iter_mut().enumerate() {
             *b = robot
                 .select_branch(i, rel0(i), start.branches[i])
@@ -185,11 +188,11 @@ impl Gait {
                     cause,
                 })?;
         }
-        let mut boundary = [[[0.0; 2]; 3]; 4];
+        let mut boundary = [[[0.0; 2]; LEGS]; LEGS + 1];
         for (k, row) in boundary.iter_mut().enumerate() {
             for (i, q) in row.iter_mut().enumerate() {
                 let stepped = if slot[i] < k { p.stroke } else { 0.0 };
-                let body_shift = p.stroke * k as Real / 3.0;
+                let body_shift = p.stroke * k as Real / LEGS as Real;
                 let rel = rel0(i) + line_dir * (stepped - body_shift);
                 *q = robot
                     .solve(i, rel, branches[i])
@@ -200,7 +203,7 @@ impl Gait {
                     })?;
             }
         }
-        let mut joint_paths = [[[swing_path; 2]; 3]; 3];
+        let mut joint_paths = [[[swing_path; 2]; LEGS]; LEGS];
         for (k, stage) in joint_paths.iter_mut().enumerate() {
             for (i, leg) in stage.iter_mut().enumerate() {
                 // The swing leg's joints hold still during the transfer.
@@ -220,12 +223,12 @@ impl Gait {
             }
         }
         // Given footholds: the start's feet, a stroke along the line per step.
-        let footholds: [Vec<Vec2>; 3] = std::array::from_fn(|i| {
+        let footholds: [Vec<Vec2>; LEGS] = std::array::from_fn(|i| {
             (0..=cycles)
                 .map(|n| start.feet[i] + line_dir * (p.stroke * n as Real))
                 .collect()
         });
-        let swings: [Vec<(Vec2, Lspb)>; 3] =
+        let swings: [Vec<(Vec2, Lspb)>; LEGS] =
             std::array::from_fn(|_| vec![(line_dir, swing_path); cycles]);
         let mut gait = Self {
             robot: robot.clone(),
@@ -292,7 +295,7 @@ impl Gait {
     }
 
     /// The branch each leg keeps.
-    pub fn branches(&self) -> [Branch; 3] {
+    pub fn branches(&self) -> [Branch; LEGS] {
         self.branches
     }
 
@@ -317,14 +320,14 @@ impl Gait {
     }
 
     /// The joint profile of leg `i` (index), joint `j` (0, 1) in stage `k`
-    /// (0..3) of the `paper` mode.
+    /// (0..LEGS) of the `paper` mode.
     pub fn joint_profile(&self, k: usize, i: usize, j: usize) -> &Lspb {
-        &self.joint_paths[k % 3][i][j]
+        &self.joint_paths[k % LEGS][i][j]
     }
 
-    /// The IK poses at the stage boundaries `k = 0..=3` of a cycle (Table 2's
+    /// The IK poses at the stage boundaries `k = 0..=LEGS` of a cycle (Table 2's
     /// rows), per leg.
-    pub fn boundary_poses(&self) -> &[[JointAngles; 3]; 4] {
+    pub fn boundary_poses(&self) -> &[[JointAngles; LEGS]; LEGS + 1] {
         &self.boundary
     }
 

@@ -4,7 +4,7 @@
 //! in both modes, and the load-transfer profile ([`smoothstep`]).
 
 use crate::{Error, Gait, GaitMode, HeadingState, Named, PathPoint, Real, Vec2, Vec3};
-use tripod_geometry::perp;
+use tripod_geometry::{LEGS, perp};
 use tripod_kinematics::LegPose;
 
 /// Whether a leg carries the robot or steps.
@@ -62,9 +62,9 @@ pub struct GaitSample {
     pub t: Real,
     /// The cycle, 0-based.
     pub cycle: usize,
-    /// The stage within the cycle, 0-based (0, 1, 2).
+    /// The stage within the cycle, 0-based (`0..LEGS`: a stage is one leg's swing).
     pub stage: usize,
-    /// The leg that swings in this stage (index 0..3).
+    /// The leg that swings in this stage (index 0..LEGS).
     pub swing_leg: usize,
     /// The CG in the world frame, m.
     pub body: Vec3,
@@ -82,7 +82,7 @@ pub struct GaitSample {
     /// The CG's arc length along the path, m.
     pub arc_length: Real,
     /// The legs; index 0 is leg 1.
-    pub legs: [LegState; 3],
+    pub legs: [LegState; LEGS],
 }
 
 impl Gait {
@@ -106,7 +106,7 @@ impl Gait {
         if !(t.is_finite() && t >= 0.0 && t <= end * (1.0 + 1e-12)) {
             return Err(Error::Time { t, end });
         }
-        let last = 3 * self.cycles - 1;
+        let last = LEGS * self.cycles - 1; // one stage per leg
         let s = ((t / self.stage_time).floor() as usize).min(last);
         let tau = (t - s as Real * self.stage_time).clamp(0.0, self.stage_time);
         Ok((s, tau))
@@ -121,7 +121,7 @@ impl Gait {
     }
 
     fn lift_point(&self, i: usize, s: usize) -> Vec2 {
-        let (c, k) = (s / 3, s % 3);
+        let (c, k) = (s / LEGS, s % LEGS);
         let steps = c + usize::from(self.slot[i] < k);
         self.footholds[i][steps]
     }
@@ -134,7 +134,7 @@ impl Gait {
     /// workspace rule here (see [`Gait::check`]).
     pub fn sample(&self, t: Real, out: &mut GaitSample) -> Result<(), Error> {
         let (s, tau) = self.locate(t)?;
-        let (c, k) = (s / 3, s % 3);
+        let (c, k) = (s / LEGS, s % LEGS);
         let (pp, h) = self.body_at(t);
         let body_xy = pp.p;
         out.t = t;
@@ -157,7 +157,7 @@ impl Gait {
         // The load transfer (gait.md "Load transfer"): the swing leg lifts
         // off at `transfer`; before, its weight ramps 1 -> 0 while the leg
         // that landed at the stage's start ramps 0 -> 1.
-        let landed = self.params.swing_order[(k + 2) % 3];
+        let landed = self.params.swing_order[(k + LEGS - 1) % LEGS];
         let ramp = if tau < self.transfer {
             Some(smoothstep(tau / self.transfer))
         } else {
@@ -165,7 +165,7 @@ impl Gait {
         };
         // The time into the swing (negative before lift-off).
         let swing_tau = tau - self.transfer;
-        for i in 0..3 {
+        for i in 0..LEGS {
             let leg = &self.robot.legs()[i];
             let swing = out.swing_leg == i && ramp.is_none();
             let st = &mut out.legs[i];

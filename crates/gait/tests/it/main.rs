@@ -7,7 +7,7 @@ mod paths;
 use paper::{Paper, paper_robot};
 use proptest::prelude::*;
 use tripod_gait::{Error, Gait, GaitMode, GaitSample, Phase};
-use tripod_geometry::{Real, Vec2};
+use tripod_geometry::{LEGS, Real, Vec2};
 
 fn gait(cfg: &Paper, mode: GaitMode, cycles: usize) -> Gait {
     let mut p = cfg.gait.clone();
@@ -22,9 +22,9 @@ fn sample(g: &Gait, t: Real) -> GaitSample {
 }
 
 /// Table 2 of the paper, written out: the CG and the feet at k = 0, 1/3, 2/3, 1.
-fn table2(cfg: &Paper, k: usize) -> (Vec2, [Vec2; 3]) {
+fn table2(cfg: &Paper, k: usize) -> (Vec2, [Vec2; LEGS]) {
     let dy = cfg.gait.stroke;
-    let c = cfg.start.body.xy() + Vec2::new(0.0, dy * k as Real / 3.0);
+    let c = cfg.start.body.xy() + Vec2::new(0.0, dy * k as Real / LEGS as Real);
     let f = cfg.start.feet;
     let feet = std::array::from_fn(|i| f[i] + Vec2::new(0.0, if i < k { dy } else { 0.0 }));
     (c, feet)
@@ -35,8 +35,8 @@ fn stage_boundaries_match_table_2_in_both_modes() {
     let cfg = paper_robot();
     for mode in [GaitMode::FixedFeet, GaitMode::Paper] {
         let g = gait(&cfg, mode, 1);
-        for k in 0..=3 {
-            let t = k as Real * cfg.gait.cycle_time / 3.0;
+        for k in 0..=LEGS {
+            let t = k as Real * cfg.gait.cycle_time / LEGS as Real;
             let s = sample(&g, t);
             let (c, feet) = table2(&cfg, k);
             assert!(
@@ -45,7 +45,7 @@ fn stage_boundaries_match_table_2_in_both_modes() {
                 s.body
             );
             assert_eq!(s.body.z, 0.05);
-            for i in 0..3 {
+            for i in 0..LEGS {
                 let d = (s.legs[i].foot_world.xy() - feet[i]).norm();
                 assert!(
                     d < 1e-12,
@@ -63,11 +63,11 @@ fn fixed_feet_support_feet_stay_put_and_swing_in_order() {
     let cfg = paper_robot();
     let g = gait(&cfg, GaitMode::FixedFeet, 2);
     let mut worst: Real = 0.0;
-    let mut swings = [0usize; 3];
+    let mut swings = [0usize; LEGS];
     for k in 0..=12_000 {
         let t = k as Real * 1e-3;
         let s = sample(&g, t);
-        let swinging: Vec<usize> = (0..3)
+        let swinging: Vec<usize> = (0..LEGS)
             .filter(|&i| s.legs[i].phase == Phase::Swing)
             .collect();
         assert_eq!(
@@ -77,7 +77,7 @@ fn fixed_feet_support_feet_stay_put_and_swing_in_order() {
         );
         assert_eq!(s.swing_leg, cfg.gait.swing_order[s.stage]);
         swings[s.swing_leg] += 1;
-        for i in 0..3 {
+        for i in 0..LEGS {
             if s.legs[i].phase == Phase::Support {
                 let d = (s.legs[i].foot_world.xy() - g.contact(i, t).unwrap()).norm();
                 worst = worst.max(d);
@@ -92,11 +92,11 @@ fn fixed_feet_support_feet_stay_put_and_swing_in_order() {
 fn paper_mode_support_feet_slide_and_the_slide_is_about_a_millimetre() {
     let cfg = paper_robot();
     let g = gait(&cfg, GaitMode::Paper, 1);
-    let mut slide = [0.0 as Real; 3];
+    let mut slide = [0.0 as Real; LEGS];
     for k in 0..=6000 {
         let t = k as Real * 1e-3;
         let s = sample(&g, t);
-        for i in 0..3 {
+        for i in 0..LEGS {
             if s.legs[i].phase == Phase::Support {
                 slide[i] =
                     slide[i].max((s.legs[i].foot_world.xy() - g.contact(i, t).unwrap()).norm());
@@ -114,11 +114,11 @@ fn fixed_feet_joint_velocity_is_continuous_at_every_phase_change() {
     let cfg = paper_robot();
     let g = gait(&cfg, GaitMode::FixedFeet, 2);
     let eps = 1e-7;
-    for k in 1..6 {
+    for k in 1..2 * LEGS {
         let tb = k as Real * g.stage_time();
         let (a, b) = (sample(&g, tb - eps), sample(&g, tb + eps));
         assert_ne!(a.swing_leg, b.swing_leg);
-        for i in 0..3 {
+        for i in 0..LEGS {
             for j in 0..2 {
                 let jump = (a.legs[i].qd[j] - b.legs[i].qd[j]).abs();
                 assert!(
@@ -137,7 +137,7 @@ fn fixed_feet_joint_velocity_is_continuous_at_every_phase_change() {
 fn paper_mode_joints_rest_at_boundaries() {
     let cfg = paper_robot();
     let g = gait(&cfg, GaitMode::Paper, 1);
-    for k in 0..=3 {
+    for k in 0..=LEGS {
         let s = sample(&g, k as Real * g.stage_time());
         for leg in s.legs {
             assert_eq!(leg.qd, [0.0, 0.0]);
@@ -152,7 +152,7 @@ fn check_rates_against_finite_differences(mode: GaitMode) {
     // Times inside pieces (away from the LSPB blend boundaries and the stage
     // boundaries, where the acceleration is discontinuous).
     let tb = g.swing_profile().blend_time();
-    for stage in 0..3 {
+    for stage in 0..LEGS {
         let t0 = stage as Real * g.stage_time();
         for t in [
             t0 + 0.3 * tb,
@@ -160,7 +160,7 @@ fn check_rates_against_finite_differences(mode: GaitMode) {
             t0 + g.stage_time() - 0.4 * tb,
         ] {
             let (m, p, c) = (sample(&g, t - h), sample(&g, t + h), sample(&g, t));
-            for i in 0..3 {
+            for i in 0..LEGS {
                 for j in 0..2 {
                     let fd_v = (p.legs[i].pose.q[j] - m.legs[i].pose.q[j]) / (2.0 * h);
                     let fd_a = (p.legs[i].qd[j] - m.legs[i].qd[j]) / (2.0 * h);
@@ -230,7 +230,7 @@ fn a_stroke_that_pushes_a_foot_out_of_reach_names_the_leg_and_time() {
     let err = Gait::new(&cfg.robot, &cfg.gait, &cfg.start, 1).unwrap_err();
     match &err {
         Error::Pose { leg, time, .. } => {
-            assert!((1..=3).contains(leg));
+            assert!((1..=LEGS).contains(leg));
             assert!(time.is_finite());
         }
         other => panic!("unexpected {other:?}"),
@@ -246,24 +246,24 @@ fn a_joint_limit_crossed_between_boundaries_is_found_by_check() {
     // boundary poses pass, the motion does not.
     let cfg = paper_robot();
     let g = gait(&cfg, GaitMode::FixedFeet, 1);
-    let mut inner = [[Real::NEG_INFINITY; 2]; 3];
+    let mut inner = [[Real::NEG_INFINITY; 2]; LEGS];
     for k in 0..=6000 {
         let s = sample(&g, k as Real * 1e-3);
-        for i in 0..3 {
+        for i in 0..LEGS {
             for j in 0..2 {
                 inner[i][j] = inner[i][j].max(s.legs[i].pose.q[j]);
             }
         }
     }
-    let mut bound = [[Real::NEG_INFINITY; 2]; 3];
+    let mut bound = [[Real::NEG_INFINITY; 2]; LEGS];
     for row in g.boundary_poses() {
-        for i in 0..3 {
+        for i in 0..LEGS {
             for j in 0..2 {
                 bound[i][j] = bound[i][j].max(row[i][j]);
             }
         }
     }
-    let (i, j) = (0..3)
+    let (i, j) = (0..LEGS)
         .flat_map(|i| (0..2).map(move |j| (i, j)))
         .max_by(|a, b| {
             let da = inner[a.0][a.1] - bound[a.0][a.1];
@@ -369,18 +369,18 @@ proptest! {
         cfg.gait.cycle_time = cycle;
         for mode in [GaitMode::FixedFeet, GaitMode::Paper] {
             let g = gait(&cfg, mode, 1);
-            for k in 0..=3 {
-                let s = sample(&g, k as Real * cycle / 3.0);
+            for k in 0..=LEGS {
+                let s = sample(&g, k as Real * cycle / LEGS as Real);
                 let (c, feet) = table2(&cfg, k);
                 prop_assert!((s.body.xy() - c).norm() < 1e-12);
-                for i in 0..3 {
+                for i in 0..LEGS {
                     prop_assert!((s.legs[i].foot_world.xy() - feet[i]).norm() < 1e-12);
                 }
             }
         }
         let g = gait(&cfg, GaitMode::FixedFeet, 1);
         let s = sample(&g, t * cycle);
-        for i in 0..3 {
+        for i in 0..LEGS {
             if s.legs[i].phase == Phase::Support {
                 prop_assert!((s.legs[i].foot_world.xy() - g.contact(i, s.t).unwrap()).norm() < 1e-9);
             }

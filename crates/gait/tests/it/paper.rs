@@ -16,6 +16,7 @@
 use tripod_gait::{
     Footholds, GaitMode, GaitParams, Heading, Path, PathPlan, Real, Side, Start, Vec2, Vec3,
 };
+use tripod_geometry::LEGS;
 use tripod_kinematics::{BranchChoice, JointLimit, Leg, LegParams, Robot, WorkspaceRule};
 
 /// What a test needs of a robot config: the fields of
@@ -40,7 +41,7 @@ pub fn paper_robot() -> Paper {
     // = [-90, 90]; [link2] length = 0.06, limits_deg = [-170, 170];
     // legs[i].mount_deg = 30, 150, 270.
     let side: Real = 0.12;
-    let mounts: [Real; 3] = [30.0, 150.0, 270.0];
+    let mounts: [Real; LEGS] = [30.0, 150.0, 270.0];
     let legs = std::array::from_fn(|i| {
         Leg::new(LegParams {
             id: i + 1,
@@ -67,7 +68,7 @@ pub fn paper_robot() -> Paper {
             Vec2::new(-0.09, 0.05),
             Vec2::new(0.01, -0.11),
         ],
-        branches: [BranchChoice::Auto; 3],
+        branches: [BranchChoice::Auto; LEGS],
     };
     // [gait]: mode = "fixed-feet", stroke = 0.03, cycle_time = 6,
     // swing_order = [1, 2, 3], blend_k = 1.05, direction = [0, 1]; no

@@ -5,7 +5,7 @@ use std::f64::consts::FRAC_PI_2;
 use tripod_gait::{
     Along, Error, Footholds, Gait, GaitMode, GaitSample, Heading, Path, Phase, Side,
 };
-use tripod_geometry::{Real, Vec2};
+use tripod_geometry::{LEGS, Real, Vec2};
 
 fn sample(g: &Gait, t: Real) -> GaitSample {
     let mut s = GaitSample::default();
@@ -64,7 +64,7 @@ fn an_arc_of_very_large_radius_approaches_the_straight_result() {
         for k in 0..=180 {
             let t = k as Real * 0.1;
             let (a, b) = (sample(&gl, t), sample(&ga, t));
-            for i in 0..3 {
+            for i in 0..LEGS {
                 for j in 0..2 {
                     worst = worst.max((a.legs[i].pose.q[j] - b.legs[i].pose.q[j]).abs());
                     worst = worst.max((a.legs[i].qd[j] - b.legs[i].qd[j]).abs());
@@ -77,7 +77,7 @@ fn an_arc_of_very_large_radius_approaches_the_straight_result() {
     }
     // With no search disc the automatic footholds on a line are the given ones.
     let given = plan(&cfg, 3);
-    for i in 0..3 {
+    for i in 0..LEGS {
         for (a, b) in gl.footholds(i).iter().zip(given.footholds(i)) {
             assert!((a - b).norm() < 1e-15, "leg {}: {a} vs {b}", i + 1);
         }
@@ -128,7 +128,7 @@ fn heading_and_joint_rates_match_finite_differences_on_a_turning_path() {
                 (acc_b - b.body_acc).norm() < 1e-7,
                 "{name} t = {t}: body acceleration"
             );
-            for i in 0..3 {
+            for i in 0..LEGS {
                 // A foot's body-frame position and the joint angles agree (FK after IK).
                 let leg = &g.robot().legs()[i];
                 assert!((leg.foot(b.legs[i].pose.q) - b.legs[i].foot_body).norm() < 1e-12);
@@ -184,7 +184,7 @@ fn every_chosen_foothold_is_inside_its_workspace_for_its_whole_support_period() 
         for k in 0..=steps {
             let t = k as Real * 1e-3;
             let s = sample(&g, t);
-            for i in 0..3 {
+            for i in 0..LEGS {
                 if s.legs[i].phase != Phase::Support {
                     continue;
                 }
@@ -203,7 +203,7 @@ fn every_chosen_foothold_is_inside_its_workspace_for_its_whole_support_period() 
         assert!(least > 0.0, "{name}: least margin {least}");
         // The search's own figure (at its samples) is no smaller than the
         // margin over every millisecond of the support.
-        let searched = (0..3)
+        let searched = (0..LEGS)
             .flat_map(|i| g.foothold_margins(i).iter().copied())
             .fold(Real::INFINITY, Real::min);
         assert!(
@@ -225,11 +225,11 @@ fn a_chosen_foothold_beats_every_point_of_a_fine_grid_over_its_disc() {
     let stage = g.stage_time();
     let radius = 0.015;
     let mut worst_gain: Real = Real::NEG_INFINITY;
-    for i in 0..3 {
+    for i in 0..LEGS {
         let slot = cfg.gait.swing_order.iter().position(|&l| l == i).unwrap();
         let (lift, chosen) = (g.footholds(i)[0], g.footholds(i)[1]);
         let t0 = (slot + 1) as Real * stage;
-        let t1 = (t0 + 2.0 * stage).min(g.duration());
+        let t1 = (t0 + (LEGS - 1) as Real * stage).min(g.duration());
         let margin_at = |t: Real, f: Vec2| {
             let s = sample(&g, t);
             let (sn, cs) = s.heading.sin_cos();
