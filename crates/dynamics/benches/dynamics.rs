@@ -10,9 +10,10 @@ use tripod_dynamics::{
     RneaData, RneaEnv, RneaModel, RobotState, RobotTorques, TipLoad, TorqueModel, TrunkInertia,
     Vec2, Vec3, rnea, robot_torques,
 };
+use tripod_geometry::LEGS;
 use tripod_kinematics::{JointLimit, Leg, LegParams};
 
-fn legs() -> [Leg; 3] {
+fn legs() -> [Leg; LEGS] {
     let mounts = [30.0f64, 150.0, 270.0];
     std::array::from_fn(|i| {
         Leg::new(LegParams {
@@ -44,11 +45,11 @@ fn params(model: TorqueModel, reactions: ReactionRule) -> DynamicsParams {
             mass: 0.1,
             inertia: 1e-4,
         },
-        links: [links(); 3],
+        links: [links(); LEGS],
     }
 }
 
-fn joints() -> [JointState; 3] {
+fn joints() -> [JointState; LEGS] {
     [
         JointState {
             q: [0.3, 0.5],
@@ -94,7 +95,7 @@ fn bench_tick(c: &mut Criterion) {
             "rigid body, min torque, three feet",
             TorqueModel::RigidBody,
             ReactionRule::MinTorque,
-            [true; 3],
+            [true; LEGS],
         ),
         (
             "rigid body, no reactions",
@@ -119,18 +120,18 @@ fn bench_tick(c: &mut Criterion) {
             "rigid body, min-torque, two feet, turning",
             ReactionRule::MinTorque,
             two,
-            [1.0; 3],
+            [1.0; LEGS],
         ),
         (
             "rigid body, min-norm, three feet, turning, weight 0.4",
             ReactionRule::MinNorm,
-            [true; 3],
+            [true; LEGS],
             [0.4, 1.0, 1.0],
         ),
         (
             "rigid body, min-torque, three feet, turning, weight 0.4",
             ReactionRule::MinTorque,
-            [true; 3],
+            [true; LEGS],
             [0.4, 1.0, 1.0],
         ),
     ] {

@@ -62,10 +62,11 @@
 //!     DynamicsData, DynamicsModel, DynamicsParams, ReactionRule, JointState, LinkInertia,
 //!     TorqueModel, RobotState, RobotTorques, TrunkInertia, Vec2, robot_torques,
 //! };
+//! use tripod_geometry::LEGS;
 //! use tripod_kinematics::{JointLimit, Leg, LegParams};
 //!
 //! let mounts = [30.0f64, 150.0, 270.0];
-//! let legs: [Leg; 3] = std::array::from_fn(|i| {
+//! let legs: [Leg; LEGS] = std::array::from_fn(|i| {
 //!     Leg::new(LegParams {
 //!         id: i + 1,
 //!         mount: mounts[i].to_radians(),
@@ -83,7 +84,7 @@
 //!     reactions: ReactionRule::MinTorque,
 //!     gravity: Vec2::new(0.0, -9.81),
 //!     trunk: TrunkInertia { mass: 0.1, inertia: 1e-4 },
-//!     links: [links; 3],
+//!     links: [links; LEGS],
 //! };
 //! let model = DynamicsModel::new(&legs, &params).unwrap();
 //! let mut data = DynamicsData::new();
@@ -93,8 +94,8 @@
 //! let mut out = RobotTorques::default();
 //! robot_torques(&model, &mut data, &state, &mut out).unwrap();
 //!
-//! // The feet hold up the whole robot: trunk plus six links.
-//! let weight = (0.1 + 3.0 * (0.002 + 0.012)) * 9.81;
+//! // The feet hold up the whole robot: trunk plus two links per leg.
+//! let weight = (0.1 + LEGS as f64 * (0.002 + 0.012)) * 9.81;
 //! let lift = out.feet[1] + out.feet[2];
 //! assert!((lift.y - weight).abs() < 1e-12 && lift.x.abs() < 1e-12);
 //! assert_eq!(out.feet[0], Vec2::zeros()); // the swing foot carries nothing
@@ -118,6 +119,7 @@ pub use leg::{JointState, LegDynamics, TorqueParts, TurningTerms, Yaw};
 pub use reactions::{FootInput, ReactionProblem, Reactions, Wrench, solve_reactions};
 pub use rnea::{BaseMotion, RneaData, RneaEnv, RneaModel, SpatialInertia, TipLoad, rnea};
 pub use robot::{DynamicsData, DynamicsModel, RobotState, RobotTorques, robot_torques};
+use tripod_geometry::LEGS;
 pub use tripod_geometry::{Matrix2, Named, Real, Vec2, Vec3};
 
 /// Mass properties of one link, planar.
@@ -250,7 +252,7 @@ pub struct DynamicsParams {
     /// The trunk.
     pub trunk: TrunkInertia,
     /// Links 1 and 2 of each leg; index 0 is leg 1.
-    pub links: [[LinkInertia; 2]; 3],
+    pub links: [[LinkInertia; 2]; LEGS],
 }
 
 /// Errors of this crate. Legs and links are numbered from 1, as in the paper.
@@ -331,7 +333,7 @@ pub enum Error {
         /// Which input (`required wrench`, or `foot N position`, ...).
         what: &'static str,
     },
-    /// The legs given to [`DynamicsModel::new`] do not have ids 1, 2, 3 in order.
+    /// The legs given to [`DynamicsModel::new`] do not have ids `1..=LEGS` in order.
     #[error("leg at index {index} has id {id}, expected {expected}")]
     LegOrder {
         /// Index in the array.

@@ -3,7 +3,7 @@
 
 use crate::{Error, ReactionRule, Real, Vec2};
 use nalgebra::{Matrix6, Matrix6x3, SMatrix, SVD, SVector, Vector2, Vector3, Vector6};
-use tripod_geometry::{Matrix2, cross, perp};
+use tripod_geometry::{LEGS, Matrix2, cross, perp};
 
 /// A planar force and the moment about `+z` that goes with it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -123,21 +123,21 @@ pub struct ReactionProblem {
     /// (N, N m).
     pub required: Wrench,
     /// Which feet are on the wall; index 0 is leg 1.
-    pub support: [bool; 3],
+    pub support: [bool; LEGS],
     /// Each foot (only the support feet's entries are read).
-    pub feet: [FootInput; 3],
+    pub feet: [FootInput; LEGS],
     /// Each foot's load-share weight in `[0, 1]` (see above; only the
     /// support feet's are read); [`ReactionProblem::default`] has 1.
-    pub load: [Real; 3],
+    pub load: [Real; LEGS],
 }
 
 impl Default for ReactionProblem {
     fn default() -> Self {
         Self {
             required: Wrench::default(),
-            support: [false; 3],
-            feet: [FootInput::default(); 3],
-            load: [1.0; 3],
+            support: [false; LEGS],
+            feet: [FootInput::default(); LEGS],
+            load: [1.0; LEGS],
         }
     }
 }
@@ -147,8 +147,8 @@ impl ReactionProblem {
     /// torques with foot forces `forces` (N, `{B}` axes) and the load
     /// penalty, `sum_i |tau0_i - J_i^T F_i|^2 + rho_i |F_i|^2`, N^2 m^2
     /// (`rho_i = 0` at weight 1): what [`ReactionRule::MinTorque`] minimises.
-    pub fn torque_cost(&self, forces: &[Vec2; 3]) -> Real {
-        (0..3)
+    pub fn torque_cost(&self, forces: &[Vec2; LEGS]) -> Real {
+        (0..LEGS)
             .filter(|&i| self.active(i))
             .map(|i| {
                 let f = &self.feet[i];
@@ -182,7 +182,7 @@ impl ReactionProblem {
 
     /// What `forces` leave unbalanced: the required wrench minus the forces'
     /// sum and their moment about the centroid (N, N m).
-    pub fn residual(&self, forces: &[Vec2; 3]) -> Wrench {
+    pub fn residual(&self, forces: &[Vec2; LEGS]) -> Wrench {
         let mut r = self.required;
         for (foot, f) in self.feet.iter().zip(forces) {
             r.force -= f;
@@ -197,7 +197,7 @@ impl ReactionProblem {
 pub struct Reactions {
     /// The wall's force on each foot, N, in the problem's axes (`{B}`, the
     /// same as `{W}` for a trunk that does not turn); zero for a swing foot.
-    pub forces: [Vec2; 3],
+    pub forces: [Vec2; LEGS],
     /// The required wrench the forces do not supply (N, N m about the
     /// centroid): zero up to round-off with two or three separate feet.
     pub residual: Wrench,
@@ -206,14 +206,14 @@ pub struct Reactions {
 /// The support feet, their centroid-shifted positions and the shifted
 /// balance, or the answer when no solver is needed.
 struct Prepared {
-    idx: [usize; 3],
+    idx: [usize; LEGS],
     n: usize,
     /// The active feet's weights (1 for a full support foot).
-    weight: [Real; 3],
+    weight: [Real; LEGS],
     /// `sum weight`.
     wsum: Real,
     /// Foot positions relative to their weighted mean, m.
-    shifted: [Vec2; 3],
+    shifted: [Vec2; LEGS],
     /// `sum weight |shifted|^2`, m^2.
     spread: Real,
     /// The required moment about the feet's weighted mean, N m.
@@ -231,7 +231,8 @@ fn check(p: &ReactionProblem) -> Result<(), Error> {
             what: "required wrench",
         });
     }
-    const WHAT: [[&str; 3]; 3] = [
+    // Per foot: its position, Jacobian and torque.
+    const WHAT: [[&str; 3]; LEGS] = [
         ["foot 1 position", "foot 1 jacobian", "foot 1 torque"],
         ["foot 2 position", "foot 2 jacobian", "foot 2 torque"],
         ["foot 3 position", "foot 3 jacobian", "foot 3 torque"],
@@ -265,10 +266,10 @@ fn check(p: &ReactionProblem) -> Result<(), Error> {
 }
 
 fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
-    let mut idx = [0; 3];
-    let mut weight = [0.0; 3];
+    let mut idx = [0; LEGS];
+    let mut weight = [0.0; LEGS];
     let mut n = 0;
-    for i in 0..3 {
+    for i in 0..LEGS {
         if p.active(i) {
             idx[n] = i;
             weight[n] = p.load[i];
@@ -277,7 +278,7 @@ fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
     }
     if n == 0 || rule == ReactionRule::None {
         return Plan::Done(Reactions {
-            forces: [Vec2::zeros(); 3],
+            forces: [Vec2::zeros(); LEGS],
             residual: p.required,
         });
     }
@@ -293,7 +294,7 @@ fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
         wsum += w;
     }
     mean /= wsum;
-    let mut shifted = [Vec2::zeros(); 3];
+    let mut shifted = [Vec2::zeros(); LEGS];
     let mut spread = 0.0;
     for (k, &i) in idx[..n].iter().enumerate() {
         shifted[k] = p.feet[i].position - mean;
@@ -301,7 +302,7 @@ fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
     }
     if spread <= 1e-18 * far {
         // One foot, or all at one point: force balance only, shared by weight.
-        let mut forces = [Vec2::zeros(); 3];
+        let mut forces = [Vec2::zeros(); LEGS];
         let share = p.required.force / wsum;
         for (k, &i) in idx[..n].iter().enumerate() {
             forces[i] = share * weight[k];
@@ -326,8 +327,8 @@ fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
 /// feet's weighted mean,
 /// `F_i = w_i (f_req / W + perp(q_i) n'_req / sum w_j |q_j|^2)` (`n'_req`
 /// the required moment about that mean, `W = sum w_j`).
-fn min_norm(p: &ReactionProblem, s: &Prepared) -> [Vec2; 3] {
-    let mut forces = [Vec2::zeros(); 3];
+fn min_norm(p: &ReactionProblem, s: &Prepared) -> [Vec2; LEGS] {
+    let mut forces = [Vec2::zeros(); LEGS];
     let share = p.required.force / s.wsum;
     let turn = s.moment / s.spread;
     for k in 0..s.n {
@@ -367,7 +368,7 @@ fn rank_tol(p: &ReactionProblem, s: &Prepared) -> Real {
 /// Two feet 0.2 m apart under a 1 N load at their midpoint share it:
 /// ```
 /// use tripod_dynamics::{FootInput, ReactionRule, ReactionProblem, Vec2, Wrench, solve_reactions};
-/// use tripod_geometry::{Matrix2, cross, perp};
+/// use tripod_geometry::{LEGS, Matrix2, cross, perp};
 /// let foot = |x: f64| FootInput {
 ///     position: Vec2::new(x, -0.1),
 ///     jacobian: Matrix2::new(0.0, 0.0, 0.1, 0.05),
@@ -377,7 +378,7 @@ fn rank_tol(p: &ReactionProblem, s: &Prepared) -> Real {
 ///     required: Wrench { force: Vec2::new(0.0, 1.0), moment: 0.0 },
 ///     support: [true, true, false],
 ///     feet: [foot(-0.1), foot(0.1), FootInput::default()],
-///     load: [1.0; 3],
+///     load: [1.0; LEGS],
 /// };
 /// let r = solve_reactions(ReactionRule::MinNorm, &p).unwrap();
 /// assert!((r.forces[0] - Vec2::new(0.0, 0.5)).norm() < 1e-15);
@@ -409,7 +410,7 @@ fn torque_left(p: &ReactionProblem, i: usize, f: Vec2) -> Vec2 {
     Vec2::new(foot.torque[0], foot.torque[1]) - foot.jacobian.transpose() * f
 }
 
-fn min_torque_two(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; 3]) {
+fn min_torque_two(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; LEGS]) {
     let (a, b) = (s.idx[0], s.idx[1]);
     let d = (s.shifted[0] - s.shifted[1]).normalize();
     // F_a = F_a0 + t d, F_b = F_b0 - t d keeps the balance for every t.
@@ -435,7 +436,10 @@ fn min_torque_two(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; 3]) {
     }
 }
 
-fn min_torque_three(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; 3]) {
+/// The case of three support feet (`s.n == 3`): its 3s and 6s here and in
+/// `apply` are that case's sizes (three feet, six force components, a
+/// three-dimensional null space of the balance), not the number of legs.
+fn min_torque_three(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; LEGS]) {
     // Projector onto the null space of the balance, with the feet's mean as
     // the moment point: the rows [I I I] / sqrt 3 (twice) and w / |w|, with
     // w = [perp q_1; perp q_2; perp q_3], are orthonormal.
@@ -533,7 +537,7 @@ fn min_torque_three(p: &ReactionProblem, s: &Prepared, forces: &mut [Vec2; 3]) {
 }
 
 /// `forces += N z`.
-fn apply(basis: &Matrix6x3<Real>, z: Vector3<Real>, s: &Prepared, forces: &mut [Vec2; 3]) {
+fn apply(basis: &Matrix6x3<Real>, z: Vector3<Real>, s: &Prepared, forces: &mut [Vec2; LEGS]) {
     let df = basis * z;
     for k in 0..3 {
         forces[s.idx[k]] += Vec2::new(df[2 * k], df[2 * k + 1]);

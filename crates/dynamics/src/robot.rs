@@ -3,6 +3,7 @@
 use crate::leg::{Arms, Frame, JointState, LegDynamics, TorqueParts, Yaw};
 use crate::reactions::{FootInput, ReactionProblem, Reactions, Wrench, solve_reactions};
 use crate::{DynamicsParams, Error, Real, Vec2};
+use tripod_geometry::LEGS;
 use tripod_kinematics::{JointRates, Leg, LegPose, Robot};
 
 /// The immutable dynamics of the whole robot: three legs' closed forms, the
@@ -15,7 +16,7 @@ use tripod_kinematics::{JointRates, Leg, LegPose, Robot};
 /// `{W}`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DynamicsModel {
-    legs: [LegDynamics; 3],
+    legs: [LegDynamics; LEGS],
     params: DynamicsParams,
 }
 
@@ -23,11 +24,11 @@ impl DynamicsModel {
     /// The robot's dynamics from its legs (index 0 is leg 1, with id 1) and
     /// the dynamics parameters.
     ///
-    /// Fails with [`Error::LegOrder`] unless the legs' ids are 1, 2, 3 in
+    /// Fails with [`Error::LegOrder`] unless the legs' ids are `1..=LEGS` in
     /// order, [`Error::LinkParameter`] or [`Error::TrunkParameter`] for a
     /// mass property out of range, and [`Error::Gravity`] for non-finite
     /// gravity.
-    pub fn new(legs: &[Leg; 3], params: &DynamicsParams) -> Result<Self, Error> {
+    pub fn new(legs: &[Leg; LEGS], params: &DynamicsParams) -> Result<Self, Error> {
         for (index, leg) in legs.iter().enumerate() {
             if leg.id() != index + 1 {
                 return Err(Error::LegOrder {
@@ -56,13 +57,12 @@ impl DynamicsModel {
         if !(g.x.is_finite() && g.y.is_finite()) {
             return Err(Error::Gravity { x: g.x, y: g.y });
         }
-        let [a, b, c] = legs;
+        let mut built: [Option<LegDynamics>; LEGS] = std::array::from_fn(|_| None);
+        for (i, leg) in legs.iter().enumerate() {
+            built[i] = Some(LegDynamics::new(leg, params.links[i])?);
+        }
         Ok(Self {
-            legs: [
-                LegDynamics::new(a, params.links[0])?,
-                LegDynamics::new(b, params.links[1])?,
-                LegDynamics::new(c, params.links[2])?,
-            ],
+            legs: built.map(|l| l.expect("every leg is built")),
             params: params.clone(),
         })
     }
@@ -73,7 +73,7 @@ impl DynamicsModel {
     }
 
     /// The legs' closed forms; index 0 is leg 1.
-    pub fn legs(&self) -> &[LegDynamics; 3] {
+    pub fn legs(&self) -> &[LegDynamics; LEGS] {
         &self.legs
     }
 
@@ -89,7 +89,7 @@ impl DynamicsModel {
 }
 
 /// The mutable workspace of [`robot_torques`] (Pinocchio's `Data`): made once,
-/// reused every tick. It is fixed-size (three legs), so one fits every
+/// reused every tick. It is fixed-size (`LEGS` legs), so one fits every
 /// [`DynamicsModel`].
 #[derive(Debug, Clone, Default)]
 pub struct DynamicsData {
@@ -121,9 +121,9 @@ impl DynamicsData {
 pub struct RobotState {
     /// Each leg's pose (joint angles `q`, link directions, relative to the
     /// trunk); index 0 is leg 1.
-    pub poses: [LegPose; 3],
+    pub poses: [LegPose; LEGS],
     /// Each leg's joint speeds and accelerations; index 0 is leg 1.
-    pub rates: [JointRates; 3],
+    pub rates: [JointRates; LEGS],
     /// The trunk origin's (centroid's) acceleration `a_b` in `{W}`, m/s^2.
     pub body_acceleration: Vec2,
     /// The trunk's yaw `psi` about the wall normal `z`, rad, counter-clockwise
@@ -134,12 +134,12 @@ pub struct RobotState {
     /// `psi''`, rad/s^2.
     pub heading_acc: Real,
     /// Which feet are on the wall (in support); index 0 is leg 1.
-    pub support: [bool; 3],
+    pub support: [bool; LEGS],
     /// Each support foot's share weight in the foot-reaction rule, in
     /// `[0, 1]`: 1 is a full support foot, 0 is the same as `support ==
     /// false`, and in between the foot's force passes continuously to zero
     /// (see [`crate::ReactionProblem::load`]); index 0 is leg 1.
-    pub load: [Real; 3],
+    pub load: [Real; LEGS],
 }
 
 impl Default for RobotState {
@@ -151,8 +151,8 @@ impl Default for RobotState {
             heading: 0.0,
             heading_rate: 0.0,
             heading_acc: 0.0,
-            support: [false; 3],
-            load: [1.0; 3],
+            support: [false; LEGS],
+            load: [1.0; LEGS],
         }
     }
 }
@@ -163,9 +163,9 @@ impl RobotState {
     /// on a trunk that does not turn (heading 0) with every load weight 1.
     pub fn from_joints(
         model: &DynamicsModel,
-        joints: &[JointState; 3],
+        joints: &[JointState; LEGS],
         body_acceleration: Vec2,
-        support: [bool; 3],
+        support: [bool; LEGS],
     ) -> Self {
         Self {
             poses: std::array::from_fn(|i| model.legs[i].leg().pose(joints[i].q)),
@@ -190,9 +190,9 @@ impl RobotState {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RobotTorques {
     /// Each leg's torque parts, N m; index 0 is leg 1.
-    pub legs: [TorqueParts; 3],
+    pub legs: [TorqueParts; LEGS],
     /// The wall's force on each foot, N, in `{W}` axes; zero for a swing foot.
-    pub feet: [Vec2; 3],
+    pub feet: [Vec2; LEGS],
     /// The wrench the feet must supply for the prescribed motion: the sum
     /// over the trunk and all six links of `m (a - g)` (N, `{W}` axes) and
     /// of their moments about the trunk's centroid (N m), the trunk's
@@ -277,7 +277,7 @@ pub fn robot_torques(
     let problem = &mut data.problem;
     problem.support = state.support;
     problem.load = state.load;
-    let arms: [Arms; 3] = std::array::from_fn(|i| model.legs[i].arms(&state.poses[i]));
+    let arms: [Arms; LEGS] = std::array::from_fn(|i| model.legs[i].arms(&state.poses[i]));
     for (i, (leg, p)) in model.legs.iter().zip(&arms).enumerate() {
         let s = &state.rates[i];
         out.legs[i] = leg.torques_at(params.model, p, s, &frame);

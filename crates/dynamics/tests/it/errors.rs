@@ -116,7 +116,7 @@ fn tick_err(f: impl FnOnce(&mut Motion)) -> Error {
     let model = DynamicsModel::new(&paper_legs(), &params()).unwrap();
     let mut data = DynamicsData::new();
     let mut s = Motion {
-        support: [true; 3],
+        support: [true; LEGS],
         ..Default::default()
     };
     for j in &mut s.joints {

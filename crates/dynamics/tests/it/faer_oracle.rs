@@ -10,10 +10,11 @@ use faer::linalg::svd::{self, ComputeSvdVectors};
 use faer::prelude::*;
 use faer::{Accum, Conj, Par};
 use tripod_dynamics::{ReactionProblem, ReactionRule, Reactions, Real, Vec2};
+use tripod_geometry::LEGS;
 
 /// The support feet, or the answer when no solver is needed.
 struct Prepared {
-    idx: [usize; 3],
+    idx: [usize; LEGS],
     n: usize,
 }
 
@@ -25,9 +26,9 @@ enum Plan {
 /// The cases the library's rules settle without a solve (see
 /// `ReactionProblem`): no foot or `None`, and feet at one point.
 fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
-    let mut idx = [0; 3];
+    let mut idx = [0; LEGS];
     let mut n = 0;
-    for i in 0..3 {
+    for i in 0..LEGS {
         if p.support[i] {
             idx[n] = i;
             n += 1;
@@ -35,7 +36,7 @@ fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
     }
     if n == 0 || rule == ReactionRule::None {
         return Plan::Done(Reactions {
-            forces: [Vec2::zeros(); 3],
+            forces: [Vec2::zeros(); LEGS],
             residual: p.required,
         });
     }
@@ -49,7 +50,7 @@ fn prepare(rule: ReactionRule, p: &ReactionProblem) -> Plan {
         .map(|&i| (p.feet[i].position - mean).norm_squared())
         .sum();
     if spread <= 1e-18 * far {
-        let mut forces = [Vec2::zeros(); 3];
+        let mut forces = [Vec2::zeros(); LEGS];
         for &i in &idx[..n] {
             forces[i] = p.required.force / n as Real;
         }
@@ -305,7 +306,7 @@ impl FaerReactionSolver {
             }
         }
 
-        let mut forces = [Vec2::zeros(); 3];
+        let mut forces = [Vec2::zeros(); LEGS];
         for (m, &i) in s.idx[..n].iter().enumerate() {
             forces[i] = Vec2::new(f[(2 * m, 0)], f[(2 * m + 1, 0)]);
         }

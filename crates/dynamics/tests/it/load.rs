@@ -12,7 +12,7 @@ use tripod_dynamics::Yaw;
 struct Full {
     m: Motion,
     yaw: Yaw,
-    load: [Real; 3],
+    load: [Real; LEGS],
 }
 
 impl Full {
@@ -28,8 +28,8 @@ impl Full {
 }
 
 /// Weights: 1 (a full foot) or anywhere in `[0.01, 1)`.
-fn load_strategy() -> impl Strategy<Value = [Real; 3]> {
-    prop::array::uniform3(prop_oneof![Just(1.0), 0.01..1.0f64])
+fn load_strategy() -> impl Strategy<Value = [Real; LEGS]> {
+    prop::array::uniform::<_, LEGS>(prop_oneof![Just(1.0), 0.01..1.0f64])
 }
 
 fn full_strategy() -> impl Strategy<Value = Full> {
@@ -103,7 +103,7 @@ proptest! {
         let reach = reach_of(&model);
         let g = params.gravity;
         let (mut force, mut moment) = (Vec3::zeros(), 0.0);
-        for i in 0..3 {
+        for i in 0..LEGS {
             let mut r = Rnea::new(&legs[i], &params.links[i]);
             let s = &f.m.joints[i];
             let tau = r.tau_turning(s, f.yaw, f.m.body_acceleration, g, out.feet[i]);
@@ -139,7 +139,7 @@ proptest! {
     fn zero_weight_is_a_swing_foot(
         (legs, params) in robot_strategy(),
         f in full_strategy(),
-        which in 0..3usize,
+        which in 0..LEGS,
     ) {
         let model = DynamicsModel::new(&legs, &params).unwrap();
         let mut zero = f;
@@ -169,14 +169,14 @@ proptest! {
     fn forces_are_continuous_in_the_weights(
         (legs, params) in robot_strategy(),
         f in full_strategy(),
-        others in prop::array::uniform2(0.2..1.0f64),
-        which in 0..3usize,
+        others in prop::array::uniform::<_, { LEGS - 1 }>(0.2..1.0f64),
+        which in 0..LEGS,
     ) {
         let model = DynamicsModel::new(&legs, &params).unwrap();
         let mut base = f;
-        base.m.support = [true; 3];
+        base.m.support = [true; LEGS];
         let mut k = 0;
-        for i in 0..3 {
+        for i in 0..LEGS {
             if i != which {
                 base.load[i] = others[k];
                 k += 1;
@@ -197,12 +197,12 @@ proptest! {
         // arbitrarily steep in the weight. Keep the two staying feet at
         // least 5 % of the reach apart.
         let (_, p) = tick(&model, &base.state(&model));
-        let stay: Vec<usize> = (0..3).filter(|&i| i != which).collect();
+        let stay: Vec<usize> = (0..LEGS).filter(|&i| i != which).collect();
         let gap = (p.feet[stay[0]].position - p.feet[stay[1]].position).norm();
         prop_assume!(gap >= 0.05 * reach_of(&model));
         let diff = |a: &RobotTorques, b: &RobotTorques| {
-            let df = (0..3).map(|i| (a.feet[i] - b.feet[i]).norm()).fold(0.0, Real::max);
-            let dt = (0..3)
+            let df = (0..LEGS).map(|i| (a.feet[i] - b.feet[i]).norm()).fold(0.0, Real::max);
+            let dt = (0..LEGS)
                 .flat_map(|i| (0..2).map(move |j| (i, j)))
                 .map(|(i, j)| (a.legs[i].total[j] - b.legs[i].total[j]).abs())
                 .fold(0.0, Real::max);
@@ -225,7 +225,7 @@ proptest! {
         );
         // Near weight 1: the penalised branch meets the unweighted one.
         let mut full = base;
-        full.load = [1.0; 3];
+        full.load = [1.0; LEGS];
         let one = tick(&model, &full.state(&model)).0;
         full.load[which] = 1.0 - 1e-12;
         let near = tick(&model, &full.state(&model)).0;
@@ -251,7 +251,7 @@ proptest! {
     ) {
         let model = DynamicsModel::new(&legs, &params).unwrap();
         let (_, p) = tick(&model, &f.state(&model));
-        let idx: Vec<usize> = (0..3).filter(|&i| p.active(i)).collect();
+        let idx: Vec<usize> = (0..LEGS).filter(|&i| p.active(i)).collect();
         prop_assume!(idx.len() >= 2);
         let n = idx.len();
         let mut a = DMatrix::<Real>::zeros(3, 2 * n);
@@ -308,14 +308,14 @@ fn equal_weights_leave_min_norm_unchanged() {
         uniform_links(),
     );
     let model = DynamicsModel::new(&legs, &params).unwrap();
-    for support in [[true; 3], [false, true, true]] {
+    for support in [[true; LEGS], [false, true, true]] {
         let m = Motion {
             support,
             joints: [JointState {
                 q: [0.2, 0.9],
                 qd: [0.3, -0.2],
                 qdd: [1.0, 0.5],
-            }; 3],
+            }; LEGS],
             body_acceleration: Vec2::new(0.1, 0.3),
         };
         let f = |w: Real| Full {
@@ -325,11 +325,11 @@ fn equal_weights_leave_min_norm_unchanged() {
                 rate: 0.5,
                 acc: -2.0,
             },
-            load: [w; 3],
+            load: [w; LEGS],
         };
         let one = tick(&model, &f(1.0).state(&model)).0;
         let half = tick(&model, &f(0.37).state(&model)).0;
-        for i in 0..3 {
+        for i in 0..LEGS {
             assert!(
                 (one.feet[i] - half.feet[i]).norm() <= 1e-15 * 8.0 * (one.feet[i].norm() + 1e-300)
             );
@@ -350,9 +350,9 @@ fn heading_and_load_errors() {
     let mut out = RobotTorques::default();
     let ok = RobotState::from_joints(
         &model,
-        &[JointState::default(); 3],
+        &[JointState::default(); LEGS],
         Vec2::zeros(),
-        [true; 3],
+        [true; LEGS],
     );
     let run = |s: RobotState, data: &mut DynamicsData, out: &mut RobotTorques| {
         robot_torques(&model, data, &s, out)
@@ -451,8 +451,8 @@ fn turning_weighted_tick_allocates_nothing() {
                 q: [0.3, 0.9],
                 qd: [0.2, -0.4],
                 qdd: [0.5, 1.0],
-            }; 3];
-            let states: Vec<RobotState> = [[true; 3], [false, true, true]]
+            }; LEGS];
+            let states: Vec<RobotState> = [[true; LEGS], [false, true, true]]
                 .into_iter()
                 .map(|support| RobotState {
                     heading: 0.4,
@@ -487,8 +487,8 @@ fn subnormal_weights_stay_finite() {
             q: [0.3, 0.9],
             qd: [0.2, -0.4],
             qdd: [0.5, 1.0],
-        }; 3];
-        for support in [[true; 3], [false, true, true]] {
+        }; LEGS];
+        for support in [[true; LEGS], [false, true, true]] {
             for w in [1e-310, Real::MIN_POSITIVE, 1e-300] {
                 let s = RobotState {
                     load: [1.0, 1.0, w],
@@ -496,7 +496,7 @@ fn subnormal_weights_stay_finite() {
                 };
                 let (out, _) = tick(&model, &s);
                 assert!(out.feet.iter().all(|f| f.x.is_finite() && f.y.is_finite()));
-                if support == [true; 3] {
+                if support == [true; LEGS] {
                     assert!(
                         out.feet[2].norm() < 1e-100,
                         "{reactions:?} {w:e}: {:?}",

@@ -16,7 +16,7 @@ use tripod_dynamics::{
     RobotState, RobotTorques, SpatialInertia, TipLoad, TorqueModel, TrunkInertia, Vec2, Vec3,
     Wrench, rnea, robot_torques, solve_reactions,
 };
-use tripod_geometry::{Chain, DhLink, Matrix2, Real};
+use tripod_geometry::{Chain, DhLink, LEGS, Matrix2, Real};
 use tripod_kinematics::{JointLimit, Leg, LegParams};
 
 mod faer_oracle;
@@ -46,7 +46,7 @@ fn leg(id: usize, mount_deg: Real, hip_offset: Real, l1: Real, l2: Real) -> Leg 
     .unwrap()
 }
 
-fn paper_legs() -> [Leg; 3] {
+fn paper_legs() -> [Leg; LEGS] {
     let m = [30.0, 150.0, 270.0];
     std::array::from_fn(|i| leg(i + 1, m[i], hip_offset(), PAPER_L1, PAPER_L2))
 }
@@ -64,7 +64,7 @@ fn paper_params(
             mass: 0.1,
             inertia: 1e-4,
         },
-        links: [links; 3],
+        links: [links; LEGS],
     }
 }
 
@@ -214,7 +214,7 @@ fn gravity_strategy() -> impl Strategy<Value = Vec2> {
 
 /// A random robot: three random legs, a trunk of 0 to 2 kg, random gravity,
 /// a random rule.
-fn robot_strategy() -> impl Strategy<Value = ([Leg; 3], DynamicsParams)> {
+fn robot_strategy() -> impl Strategy<Value = ([Leg; LEGS], DynamicsParams)> {
     (
         leg_strategy(1),
         leg_strategy(2),
@@ -240,7 +240,7 @@ fn robot_strategy() -> impl Strategy<Value = ([Leg; 3], DynamicsParams)> {
 }
 
 /// At least two feet in support.
-fn support_strategy() -> impl Strategy<Value = [bool; 3]> {
+fn support_strategy() -> impl Strategy<Value = [bool; LEGS]> {
     prop_oneof![
         Just([false, true, true]),
         Just([true, false, true]),
@@ -252,9 +252,9 @@ fn support_strategy() -> impl Strategy<Value = [bool; 3]> {
 /// A robot's joint motion, before the kinematics adds the link directions.
 #[derive(Debug, Clone, Copy, Default)]
 struct Motion {
-    joints: [JointState; 3],
+    joints: [JointState; LEGS],
     body_acceleration: Vec2,
-    support: [bool; 3],
+    support: [bool; LEGS],
 }
 
 impl Motion {
@@ -266,7 +266,7 @@ impl Motion {
 
 fn robot_state_strategy() -> impl Strategy<Value = Motion> {
     (
-        prop::array::uniform3(joint_state_strategy()),
+        prop::array::uniform::<_, LEGS>(joint_state_strategy()),
         vec2_strategy(5.0),
         support_strategy(),
     )

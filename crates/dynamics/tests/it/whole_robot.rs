@@ -1,7 +1,7 @@
 use super::*;
 
 fn run(
-    legs: &[Leg; 3],
+    legs: &[Leg; LEGS],
     params: &DynamicsParams,
     s: &Motion,
 ) -> (DynamicsModel, DynamicsData, RobotTorques) {
@@ -48,7 +48,7 @@ proptest! {
         let (mut force, mut moment) = (Vec3::zeros(), 0.0);
         let fs = force_scale(&model, &s, &out);
         let reach = model.legs().iter().map(|l| l.leg().hip().norm() + l.leg().params().l1 + l.leg().params().l2).fold(0.0, Real::max);
-        for i in 0..3 {
+        for i in 0..LEGS {
             let mut r = Rnea::new(&legs[i], &params.links[i]);
             let tau = r.tau(&s.joints[i], s.body_acceleration, g, out.feet[i]);
             force += r.data.base_force();
@@ -78,7 +78,7 @@ proptest! {
     #[test]
     fn foot_forces_are_momentum_rate(
         (legs, params) in robot_strategy(),
-        amp in prop::array::uniform3(0.1..0.8f64),
+        amp in prop::array::uniform::<_, LEGS>(0.1..0.8f64),
         w in 0.5..3.0f64,
         t in 0.0..4.0f64,
         support in support_strategy(),
@@ -131,7 +131,7 @@ proptest! {
         let m = model.total_mass();
         let mut f = g * m;
         let mut n = 0.0;
-        for i in 0..3 {
+        for i in 0..LEGS {
             let x = pb + model.legs()[i].leg().foot(state.joints[i].q);
             n += x.x * out.feet[i].y - x.y * out.feet[i].x;
             f += out.feet[i];
@@ -163,7 +163,7 @@ proptest! {
     fn min_torque_beats_min_norm(
         (legs, params) in robot_strategy(),
         s in robot_state_strategy(),
-        dir in prop::array::uniform6(-1.0..1.0f64),
+        dir in prop::array::uniform::<_, { 2 * LEGS }>(-1.0..1.0f64),
     ) {
         let mut p = params.clone();
         p.reactions = ReactionRule::MinNorm;
@@ -175,13 +175,13 @@ proptest! {
         let c_torque = problem.torque_cost(&torque.feet);
         prop_assert!(c_torque <= c_norm * (1.0 + 1e-12) + 1e-300, "{c_torque:e} > {c_norm:e}");
         // The support legs' squared totals are the cost.
-        let total: Real = (0..3).filter(|&i| s.support[i])
+        let total: Real = (0..LEGS).filter(|&i| s.support[i])
             .map(|i| torque.legs[i].total.iter().map(|t| t * t).sum::<Real>()).sum();
         prop_assert!((total - c_torque).abs() <= 1e-12 * c_norm.max(1e-300) + 1e-30);
         // A free internal force: project a random direction onto the
         // null space of the balance (sum F = 0, sum p x F = 0).
-        let idx: Vec<usize> = (0..3).filter(|&i| s.support[i]).collect();
-        let mut df = [Vec2::zeros(); 3];
+        let idx: Vec<usize> = (0..LEGS).filter(|&i| s.support[i]).collect();
+        let mut df = [Vec2::zeros(); LEGS];
         for (k, &i) in idx.iter().enumerate() {
             df[i] = Vec2::new(dir[2 * k], dir[2 * k + 1]);
         }
@@ -198,7 +198,7 @@ proptest! {
         }
         let scale = 1e-3 * torque.feet.iter().map(|f| f.norm()).sum::<Real>().max(1e-6);
         for sign in [-1.0, 1.0] {
-            let moved: [Vec2; 3] = std::array::from_fn(|i| torque.feet[i] + df[i] * (sign * scale));
+            let moved: [Vec2; LEGS] = std::array::from_fn(|i| torque.feet[i] + df[i] * (sign * scale));
             prop_assert!(problem.residual(&moved).force.norm() <= 1e-9 * scale + 1e-12 * force_scale_of(problem));
             prop_assert!(problem.torque_cost(&moved) >= c_torque * (1.0 - 1e-12) - 1e-300);
         }
@@ -213,7 +213,7 @@ proptest! {
         s in robot_state_strategy(),
     ) {
         let (model, _, out) = run(&legs, &params, &s);
-        for i in 0..3 {
+        for i in 0..LEGS {
             let t = &out.legs[i];
             let sum = t.sum();
             for j in 0..2 {
@@ -239,7 +239,7 @@ proptest! {
             let (model, data, a) = run(&legs, &p, &s);
             let b = FaerReactionSolver::new().solve(rule, data.problem());
             let fs = force_scale(&model, &s, &a);
-            for i in 0..3 {
+            for i in 0..LEGS {
                 prop_assert!((a.feet[i] - b.forces[i]).norm() <= 1e-12 * fs,
                     "{rule:?}, foot {}: {:?} vs {:?}", i + 1, a.feet[i], b.forces[i]);
             }
@@ -251,7 +251,7 @@ fn force_scale_of(p: &ReactionProblem) -> Real {
     p.required.force.norm() + 1e-300
 }
 
-fn paper_state(support: [bool; 3]) -> Motion {
+fn paper_state(support: [bool; LEGS]) -> Motion {
     Motion {
         joints: [
             JointState {
@@ -299,13 +299,13 @@ fn one_foot_none_and_no_foot() {
                 "a single foot cannot balance this"
             );
         }
-        let (_, _, out) = run(&legs, &params, &paper_state([false; 3]));
-        assert_eq!(out.feet, [Vec2::zeros(); 3]);
+        let (_, _, out) = run(&legs, &params, &paper_state([false; LEGS]));
+        assert_eq!(out.feet, [Vec2::zeros(); LEGS]);
         assert_eq!(out.residual, out.required);
     }
     let params = paper_params(TorqueModel::RigidBody, ReactionRule::None, uniform_links());
-    let (_, _, out) = run(&legs, &params, &paper_state([true; 3]));
-    assert_eq!(out.feet, [Vec2::zeros(); 3]);
+    let (_, _, out) = run(&legs, &params, &paper_state([true; LEGS]));
+    assert_eq!(out.feet, [Vec2::zeros(); LEGS]);
     assert_eq!(out.residual, out.required);
     for t in &out.legs {
         assert_eq!(t.foot, [0.0; 2]);
@@ -327,7 +327,7 @@ fn coincident_feet_share_the_force() {
         },
         support: [true, true, false],
         feet: [feet, feet, FootInput::default()],
-        load: [1.0; 3],
+        load: [1.0; LEGS],
     };
     for rule in [ReactionRule::MinNorm, ReactionRule::MinTorque] {
         let a = solve_reactions(rule, &p).unwrap();
@@ -382,7 +382,7 @@ fn singular_legs_along_the_foot_line_fall_back_to_min_norm() {
     params.reactions = ReactionRule::MinTorque;
     let (_, data, t) = run(&legs, &params, &s);
     let oracle = FaerReactionSolver::new().solve(params.reactions, data.problem());
-    for i in 0..3 {
+    for i in 0..LEGS {
         assert_relative_eq!(t.feet[i], norm.feet[i], epsilon = 1e-15);
         assert_relative_eq!(oracle.forces[i], norm.feet[i], epsilon = 1e-15);
     }
@@ -414,13 +414,13 @@ fn three_feet_rank_deficient_solvers_agree() {
             force: Vec2::new(0.2, 1.3),
             moment: 0.01,
         },
-        support: [true; 3],
+        support: [true; LEGS],
         feet,
-        load: [1.0; 3],
+        load: [1.0; LEGS],
     };
     let a = solve_reactions(ReactionRule::MinTorque, &p).unwrap();
     let b = FaerReactionSolver::new().solve(ReactionRule::MinTorque, &p);
-    for i in 0..3 {
+    for i in 0..LEGS {
         assert_relative_eq!(a.forces[i], b.forces[i], epsilon = 1e-13);
     }
     assert!(a.residual.force.norm() < 1e-14 && a.residual.moment.abs() < 1e-14);
@@ -469,7 +469,7 @@ fn tick_allocates_nothing() {
                     [false, true, true],
                     [true, false, true],
                     [false, false, true],
-                    [false; 3],
+                    [false; LEGS],
                 ];
                 let allocations = allocation_counter::measure(|| {
                     for support in supports {
