@@ -10,6 +10,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use tripod_contact::MAX_FEET;
 use tripod_contact::{
     Body, Contact, ContactProblem, Foot, Holding, LegTorque, Matrix2, Objective, Path, Solver,
     SuctionCup, Vec2, Vec3, required_wrench, solve, solve_min_torque, solve_min_torque_barrier,
@@ -102,14 +103,14 @@ fn fixed(c: &mut Criterion) {
 
 /// Fixed support legs for `min-torque` (a Jacobian of a 0.1 m leg and small
 /// torques without the foot's part, the same for the three legs).
-fn torque_legs() -> [LegTorque; 3] {
+fn torque_legs() -> [LegTorque; MAX_FEET] {
     [LegTorque {
         jacobian: Matrix2::new(0.0, -0.1, 0.12, 0.05),
         torque: [0.01, -0.02],
-    }; 3]
+    }; MAX_FEET]
 }
 
-fn torque_tag(p: &ContactProblem, legs: &[LegTorque; 3]) -> String {
+fn torque_tag(p: &ContactProblem, legs: &[LegTorque; MAX_FEET]) -> String {
     let mut s = Solver::new();
     match (s.solve_min_torque(p, legs), s.last_path()) {
         (Err(_), _) => "falls".into(),

@@ -25,8 +25,8 @@
 //! lifted projection ([`project_lifted`]: `t` from a piecewise-linear
 //! scalar equation, exactly), section 4 item 3 of `docs/stability.md`.
 
-use crate::Real;
 use crate::program::{NV, Rows, SHIFT, Vec6, VecN};
+use crate::{MAX_FEET, Real};
 use nalgebra::SMatrix;
 
 pub(crate) type Mat6 = SMatrix<Real, 6, 6>;
@@ -151,12 +151,12 @@ fn project(set: &FootSet, y: &[Real; 6], z: &mut [Real; 6], jac: &mut Mat6) {
 /// The projection of `y` onto `K` (all feet) and, when `jac` is given, the
 /// per-foot Jacobians.
 pub(crate) fn project_all(
-    sets: &[FootSet; 3],
+    sets: &[FootSet; MAX_FEET],
     y: &VecN,
     z: &mut VecN,
-    jac: Option<&mut [Mat6; 3]>,
+    jac: Option<&mut [Mat6; MAX_FEET]>,
 ) {
-    let mut scratch = [Mat6::zeros(); 3];
+    let mut scratch = [Mat6::zeros(); MAX_FEET];
     let jacs = match jac {
         Some(j) => j,
         None => &mut scratch,
@@ -184,10 +184,10 @@ pub(crate) fn project_all(
 fn phi(
     a: &Rows,
     b: &Vec6,
-    sets: &[FootSet; 3],
+    sets: &[FootSet; MAX_FEET],
     l: &Vec6,
     z: &mut VecN,
-    jac: &mut [Mat6; 3],
+    jac: &mut [Mat6; MAX_FEET],
 ) -> Real {
     let y = a.transpose() * l;
     project_all(sets, &y, z, Some(jac));
@@ -207,14 +207,14 @@ pub(crate) struct Newton {
 
 /// The semismooth Newton method from the multipliers `lambda` (rows of `a`,
 /// right-hand sides `b`); at most [`MAX_NEWTON`] steps.
-pub(crate) fn newton(a: &Rows, b: &Vec6, sets: &[FootSet; 3], lambda: Vec6) -> Newton {
+pub(crate) fn newton(a: &Rows, b: &Vec6, sets: &[FootSet; MAX_FEET], lambda: Vec6) -> Newton {
     let mut l = lambda;
     let mut z = VecN::zeros();
-    let mut jac = [Mat6::zeros(); 3];
+    let mut jac = [Mat6::zeros(); MAX_FEET];
     let scale = 1.0 + b.norm();
     let mut f0 = phi(a, b, sets, &l, &mut z, &mut jac);
     let mut zt = VecN::zeros();
-    let mut jt = [Mat6::zeros(); 3];
+    let mut jt = [Mat6::zeros(); MAX_FEET];
     for step in 0..MAX_NEWTON {
         let grad = a * z - b;
         let gn = grad.norm();
@@ -392,7 +392,7 @@ impl Radii {
 /// 0` is active).
 #[derive(Debug, Clone, Copy)]
 struct LiftJac {
-    feet: [Mat6; 3],
+    feet: [Mat6; MAX_FEET],
     w: VecN,
     d: Real,
     coupled: bool,
@@ -401,7 +401,7 @@ struct LiftJac {
 impl LiftJac {
     fn zeros() -> Self {
         Self {
-            feet: [Mat6::zeros(); 3],
+            feet: [Mat6::zeros(); MAX_FEET],
             w: VecN::zeros(),
             d: 1.0,
             coupled: false,
@@ -415,17 +415,17 @@ impl LiftJac {
 /// sets[i].h`): the scalar `t` solves the increasing piecewise-linear `G(t)
 /// = t - tau - sum_i h_i (N_i(y_fz,i + t h_i) - y_fz,i - t h_i) = 0`, found
 /// exactly over its breakpoints; then each foot is projected at `t`.
-fn project_lifted(sets: &[FootSet; 3], y: &VecN, z: &mut VecN, jac: &mut LiftJac) {
+fn project_lifted(sets: &[FootSet; MAX_FEET], y: &VecN, z: &mut VecN, jac: &mut LiftJac) {
     let tau = y[SHIFT];
-    let mut radii = [Radii::default(); 3];
-    let mut yfz = [0.0; 3];
-    let mut h = [0.0; 3];
+    let mut radii = [Radii::default(); MAX_FEET];
+    let mut yfz = [0.0; MAX_FEET];
+    let mut h = [0.0; MAX_FEET];
     // The events of the walk: (t, foot, segment of N_i after t).
-    let mut ev = [(0.0, 0usize, 0usize); 12];
+    let mut ev = [(0.0, 0usize, 0usize); 4 * MAX_FEET];
     let mut ne = 0;
     // Per foot, the segment of N_i(n0) at t = 0+ (the number of its
     // breakpoints at or below n0) and the breakpoints.
-    let mut seg = [0usize; 3];
+    let mut seg = [0usize; MAX_FEET];
     for (i, set) in sets.iter().enumerate() {
         if !(set.on && set.limited) {
             continue;
@@ -449,7 +449,7 @@ fn project_lifted(sets: &[FootSet; 3], y: &VecN, z: &mut VecN, jac: &mut LiftJac
     // G(0) exactly; then G is linear between events, with slope dG/dt = 1
     // + sum_i h_i^2 (1 - a_i), a_i the slope of N_i on its segment.
     let mut g0 = -tau;
-    for i in 0..3 {
+    for i in 0..MAX_FEET {
         if h[i] > 0.0 {
             g0 -= h[i] * (radii[i].n(yfz[i]) - yfz[i]);
         }
@@ -464,8 +464,8 @@ fn project_lifted(sets: &[FootSet; 3], y: &VecN, z: &mut VecN, jac: &mut LiftJac
                 b -= 1;
             }
         }
-        let mut slope_part = [0.0; 3];
-        for i in 0..3 {
+        let mut slope_part = [0.0; MAX_FEET];
+        for i in 0..MAX_FEET {
             if h[i] > 0.0 {
                 slope_part[i] = h[i] * h[i] * (1.0 - radii[i].slope(seg[i]));
             }
@@ -522,7 +522,7 @@ fn project_lifted(sets: &[FootSet; 3], y: &VecN, z: &mut VecN, jac: &mut LiftJac
 fn phi_lifted(
     a: &Rows,
     b: &Vec6,
-    sets: &[FootSet; 3],
+    sets: &[FootSet; MAX_FEET],
     y0: &VecN,
     l: &Vec6,
     z: &mut VecN,
@@ -539,7 +539,7 @@ fn phi_lifted(
 fn newton_lifted(
     a: &Rows,
     b: &Vec6,
-    sets: &[FootSet; 3],
+    sets: &[FootSet; MAX_FEET],
     y0: &VecN,
     lambda: Vec6,
     tol: Real,
@@ -658,7 +658,7 @@ pub(crate) struct Prox {
 pub(crate) fn max_margin(
     a: &Rows,
     b: &Vec6,
-    sets: &[FootSet; 3],
+    sets: &[FootSet; MAX_FEET],
     z0: &VecN,
     mu0: &Vec6,
     sigma0: Real,
@@ -745,8 +745,8 @@ mod tests {
         }
     }
 
-    fn random_sets(r: &mut Lcg) -> [FootSet; 3] {
-        let mut sets = [FootSet::default(); 3];
+    fn random_sets(r: &mut Lcg) -> [FootSet; MAX_FEET] {
+        let mut sets = [FootSet::default(); MAX_FEET];
         for (i, s) in sets.iter_mut().enumerate() {
             s.on = true;
             s.limited = i < 2 || r.next() < 0.5;
@@ -774,7 +774,7 @@ mod tests {
 
     /// `(t - tau)^2 / 2 + sum_i dist(y_i, K_i(t))^2 / 2` by the per-foot
     /// projection at fixed `t`.
-    fn lifted_cost(sets: &[FootSet; 3], y: &VecN, t: Real) -> Real {
+    fn lifted_cost(sets: &[FootSet; MAX_FEET], y: &VecN, t: Real) -> Real {
         let mut f = 0.5 * (t - y[SHIFT]).powi(2);
         for (i, set) in sets.iter().enumerate() {
             let mut s = *set;
@@ -827,7 +827,7 @@ mod tests {
             }
             // Jacobian: blockdiag(J_i) + w w' / d against differences.
             let mut full = SMatrix::<Real, NV, NV>::zeros();
-            for i in 0..3 {
+            for i in 0..MAX_FEET {
                 full.fixed_view_mut::<6, 6>(6 * i, 6 * i)
                     .copy_from(&jac.feet[i]);
             }
@@ -836,7 +836,7 @@ mod tests {
             }
             let h = 1e-7;
             let mut worst: Real = 0.0;
-            for k in 0..18 {
+            for k in 0..SHIFT {
                 let (mut yp, mut ym) = (y, y);
                 yp[k] += h;
                 ym[k] -= h;
@@ -844,7 +844,7 @@ mod tests {
                 let mut jj = LiftJac::zeros();
                 project_lifted(&sets, &yp, &mut zp, &mut jj);
                 project_lifted(&sets, &ym, &mut zm, &mut jj);
-                for m in 0..18 {
+                for m in 0..SHIFT {
                     let fd = (zp[m] - zm[m]) / (2.0 * h);
                     worst = worst.max((fd - full[(m, k)]).abs());
                 }

@@ -28,9 +28,9 @@
 //! n`) have zero rows in `G` and `t`: their multipliers go to zero, `V` has
 //! a one on their diagonal. Allocation-free, fixed-size.
 
-use crate::Real;
 use crate::fast::{self, FootSet, Mat6};
 use crate::program::{NV, Rows, Vec6, VecN};
+use crate::{MAX_FEET, Real};
 use nalgebra::{SMatrix, SVector};
 
 type Vec12 = SVector<Real, 12>;
@@ -76,11 +76,11 @@ fn stack(a: &Rows, b: &Vec6, g: &Rows, t: &Vec6, sc: Real) -> (Rows12, Vec12) {
 fn phi(
     c: &Vec12,
     isc2: Real,
-    sets: &[FootSet; 3],
+    sets: &[FootSet; MAX_FEET],
     nu: &Vec12,
     y: &VecN,
     z: &mut VecN,
-    jac: &mut [Mat6; 3],
+    jac: &mut [Mat6; MAX_FEET],
 ) -> Real {
     fast::project_all(sets, y, z, Some(jac));
     let mu = nu.fixed_rows::<6>(6);
@@ -121,7 +121,7 @@ pub(crate) fn newton(
     g: &Rows,
     t: &Vec6,
     sc: Real,
-    sets: &[FootSet; 3],
+    sets: &[FootSet; MAX_FEET],
     lambda: Vec6,
     mu: Vec6,
 ) -> Newton {
@@ -132,7 +132,7 @@ pub(crate) fn newton(
     nu.fixed_rows_mut::<6>(0).copy_from(&lambda);
     nu.fixed_rows_mut::<6>(6).copy_from(&mu);
     let mut z = VecN::zeros();
-    let mut jac = [Mat6::zeros(); 3];
+    let mut jac = [Mat6::zeros(); MAX_FEET];
     // `y = M' nu` is carried along and updated by the steps `M' d`: its two
     // terms `A' lambda` and `G' mu` are each of the order of the torque
     // multipliers (`~1e5`) and cancel to `|x|` where no limit is active, so
@@ -141,7 +141,7 @@ pub(crate) fn newton(
     let mut y = m.transpose() * nu;
     let mut f0 = phi(&c, isc2, sets, &nu, &y, &mut z, &mut jac);
     let mut zt = VecN::zeros();
-    let mut jt = [Mat6::zeros(); 3];
+    let mut jt = [Mat6::zeros(); MAX_FEET];
     let mut grad = gradient(&m, &c, isc2, &nu, &z);
     let done = |nu: &Vec12, y: &VecN, z: &VecN, steps: usize, converged: bool| Newton {
         x: *z,
@@ -228,7 +228,7 @@ pub(crate) struct Warm {
     pub nu: Option<([Real; 6], [Real; 6])>,
     /// Whether a limit was active there (only then is a warm start tried).
     pub active: bool,
-    pub feet: [bool; 3],
+    pub feet: [bool; MAX_FEET],
 }
 
 impl Warm {
@@ -238,7 +238,7 @@ impl Warm {
         &mut self,
         (p0, fs, sc): ([Real; 2], Real, Real),
         (lambda, mu): (&Vec6, &Vec6),
-        feet: [bool; 3],
+        feet: [bool; MAX_FEET],
         active: bool,
     ) {
         // f(p) = lambda_F + lambda_M x (p - p0): about the origin, lambda_F
@@ -269,7 +269,7 @@ impl Warm {
         p0: [Real; 2],
         fs: Real,
         sc: Real,
-        feet: [bool; 3],
+        feet: [bool; MAX_FEET],
     ) -> Option<(Vec6, Vec6)> {
         let (l, tau) = self.nu?;
         if feet != self.feet {

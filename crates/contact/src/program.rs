@@ -2,16 +2,16 @@
 //! minimum-norm balance and a primal log-barrier interior-point method
 //! (`docs/stability.md`, section 4). Nothing here allocates.
 
-use crate::Real;
+use crate::{MAX_FEET, Real};
 use nalgebra::{SMatrix, SVector, SymmetricEigen};
 
 /// Unknowns: six per foot (`f_x, f_y, f_z` and the moments scaled by the
 /// foot's size), then the shift variable (`t` or the phase-I `sigma`).
-pub(crate) const NV: usize = 19;
-pub(crate) const SHIFT: usize = 18;
+pub(crate) const NV: usize = 6 * MAX_FEET + 1;
+pub(crate) const SHIFT: usize = 6 * MAX_FEET;
 const NK: usize = NV + 6;
 /// At most four limits per foot.
-const NC: usize = 12;
+pub(crate) const NC: usize = 4 * MAX_FEET;
 
 pub(crate) type VecN = SVector<Real, NV>;
 pub(crate) type MatN = SMatrix<Real, NV, NV>;
@@ -41,8 +41,8 @@ pub(crate) struct Program {
     pub lin: Real,
     pub cones: [Cone; NC],
     pub ncones: usize,
-    pub base: [Real; 3],
-    pub shift: [Real; 3],
+    pub base: [Real; MAX_FEET],
+    pub shift: [Real; MAX_FEET],
     /// Whether `x[SHIFT] > 0` is a constraint.
     pub shift_floor: bool,
     /// A full quadratic term `1/2 x' Q x + q' x` (`min-torque`); `None`

@@ -6,8 +6,9 @@
 
 use super::problem::ContactProblem;
 use super::setup::{Setup, Variant};
+use crate::MAX_FEET;
 use crate::Real;
-use crate::program::{Cone, NV, Program, SHIFT, VecN};
+use crate::program::{Cone, NC, NV, Program, SHIFT, VecN};
 
 const EPS_REG: Real = 1e-9;
 /// The duality gap the barrier method ends at (scaled units: N^2 / fs^2 for
@@ -40,10 +41,10 @@ pub(super) fn program(p: &ContactProblem, s: &Setup, var: Variant, kind: Kind) -
         active: s.active,
         quad: [0.0; NV],
         lin: 0.0,
-        cones: [Cone::default(); 12],
+        cones: [Cone::default(); NC],
         ncones: 0,
-        base: [0.0; 3],
-        shift: [0.0; 3],
+        base: [0.0; MAX_FEET],
+        shift: [0.0; MAX_FEET],
         shift_floor: false,
         q: None,
     };

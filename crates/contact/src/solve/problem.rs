@@ -5,9 +5,10 @@
 //! [`Solution`]) (`docs/stability.md`, section 4).
 
 use crate::{Contact, Matrix2, Real, Vec2, Vec3, Wrench3};
+use tripod_geometry::LEGS;
 
-/// At most this many feet.
-pub const MAX_FEET: usize = 3;
+/// At most this many feet: one per leg ([`LEGS`]).
+pub const MAX_FEET: usize = LEGS;
 
 /// One foot at one instant.
 ///

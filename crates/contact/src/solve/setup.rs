@@ -305,9 +305,5 @@ pub(super) fn line_moment(p: &ContactProblem, s: &Setup) -> Option<Real> {
 }
 
 pub(super) fn feet_on(p: &ContactProblem) -> [bool; MAX_FEET] {
-    [
-        p.feet[0].in_contact,
-        p.feet[1].in_contact,
-        p.feet[2].in_contact,
-    ]
+    std::array::from_fn(|i| p.feet[i].in_contact)
 }

@@ -57,7 +57,7 @@ fn warm_solver_and_min_torque_allocate_nothing() {
     let legs = [LegTorque {
         jacobian: Matrix2::new(0.0, -0.1, 0.12, 0.05),
         torque: [0.01, -0.02],
-    }; 3];
+    }; tripod_contact::MAX_FEET];
     let mut solver = Solver::new();
     let mut torque_solver = Solver::new();
     let mut warm = 0;

@@ -3,10 +3,12 @@
 
 use crate::common::*;
 use proptest::prelude::*;
+use tripod_contact::MAX_FEET;
 use tripod_contact::{
     Contact, Error, FallMode, Foot, Objective, Quantity, Real, SafetyFactor, Vec2, Vec3, Wrench3,
     safety_factor, solve,
 };
+use tripod_geometry::LEGS;
 
 /// The closed form of docs/stability.md section 7: per cup, the holding
 /// force needed at safety factor 1, `(W / 2) max(1 / mu, h / rho)`.
@@ -194,7 +196,7 @@ proptest! {
             required: Wrench { force: Vec2::new(fx, fy), moment: mz },
             support,
             feet: [0, 1, 2].map(|i| FootInput { position: pos[i], jacobian: j[i], torque: [tau[2 * i], tau[2 * i + 1]] }),
-            load: [1.0; 3],
+            load: [1.0; LEGS],
         };
         let want = solve_reactions(ReactionRule::MinTorque, &planar).unwrap();
         prop_assume!(want.residual.force.norm() + want.residual.moment.abs() < 1e-9);
@@ -204,7 +206,7 @@ proptest! {
         let legs = [0, 1, 2].map(|i| LegTorque { jacobian: j[i], torque: [tau[2 * i], tau[2 * i + 1]] });
         let s = solve_min_torque(&p, &legs).unwrap();
         prop_assert!(!s.iterative);
-        for i in 0..3 {
+        for i in 0..MAX_FEET {
             let f = s.feet[i].force;
             prop_assert!((Vec2::new(f.x, f.y) - want.forces[i]).norm() < 1e-9 * (1.0 + want.forces[i].norm()),
                 "foot {i}: {f:?} vs {:?}", want.forces[i]);
@@ -227,7 +229,7 @@ proptest! {
             required: Wrench { force: Vec2::new(fx, fy), moment: mz },
             support,
             feet: pos.map(|position| FootInput { position, ..FootInput::default() }),
-            load: [1.0; 3],
+            load: [1.0; LEGS],
         };
         let want = solve_reactions(ReactionRule::MinNorm, &planar).unwrap();
         prop_assume!(want.residual.force.norm() + want.residual.moment.abs() < 1e-9);
@@ -235,7 +237,7 @@ proptest! {
         let p = problem(Wrench3 { force: Vec3::new(fx, fy, 0.0), moment: Vec3::new(0.0, 0.0, mz) }, feet, 1.5);
         let s = solve(&p, Objective::MinNorm).unwrap();
         prop_assert!(!s.iterative);
-        for i in 0..3 {
+        for i in 0..MAX_FEET {
             let f = s.feet[i].force;
             prop_assert!((Vec2::new(f.x, f.y) - want.forces[i]).norm() < 1e-9 * (1.0 + want.forces[i].norm()));
             prop_assert!(f.z.abs() < 1e-12);
@@ -315,7 +317,7 @@ fn bad_input_is_an_error() {
         solve(&ok, Objective::MinTorque),
         Err(Error::TorqueData)
     ));
-    let none = [Foot::default(); 3];
+    let none = [Foot::default(); MAX_FEET];
     assert!(matches!(
         solve(
             &problem(weight(0.3, Vec3::zeros(), WALL), none, 1.5),

@@ -1,5 +1,6 @@
 //! Helpers: problems, an independent check of the limits, the balance.
 
+use tripod_contact::MAX_FEET;
 use tripod_contact::{
     Body, Contact, ContactProblem, Foot, Holding, Real, Solution, SuctionCup, Vec2, Vec3, Wrench3,
     required_wrench,
@@ -39,7 +40,7 @@ pub fn weight(mass: Real, com: Vec3, gravity: Vec3) -> Wrench3 {
     .unwrap()
 }
 
-pub fn problem(required: Wrench3, feet: [Foot; 3], s: Real) -> ContactProblem {
+pub fn problem(required: Wrench3, feet: [Foot; MAX_FEET], s: Real) -> ContactProblem {
     ContactProblem {
         required,
         feet,

@@ -9,6 +9,7 @@ use clarabel::solver::{
 };
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
+use tripod_contact::MAX_FEET;
 use tripod_contact::{
     Body, Contact, ContactProblem, Error, Foot, LegTorque, MIN_TORQUE_DELTA, Matrix2, Objective,
     Real, SafetyFactor, Vec2, Vec3, required_wrench, safety_factor, solve, solve_min_torque,
@@ -85,9 +86,12 @@ fn clarabel(p: &ContactProblem, objective: Objective) -> Option<(Vec<Real>, Real
 /// The support legs' torque map in the reference layout: `tau = tau0 - G w`
 /// (two rows per support leg), and the weight `w = 1 / L^2` of
 /// `MIN_TORQUE_DELTA`'s documentation.
-fn torque_parts(p: &ContactProblem, legs: &[LegTorque; 3]) -> (DMatrix<Real>, DVector<Real>, Real) {
+fn torque_parts(
+    p: &ContactProblem,
+    legs: &[LegTorque; MAX_FEET],
+) -> (DMatrix<Real>, DVector<Real>, Real) {
     let l = Layout::new(p);
-    let on: Vec<usize> = (0..3).filter(|&i| p.feet[i].in_contact).collect();
+    let on: Vec<usize> = (0..MAX_FEET).filter(|&i| p.feet[i].in_contact).collect();
     let mut g = DMatrix::zeros(2 * on.len(), l.vars.len());
     let mut t0 = DVector::zeros(2 * on.len());
     let mut j2 = 0.0;
@@ -111,7 +115,7 @@ fn torque_parts(p: &ContactProblem, legs: &[LegTorque; 3]) -> (DMatrix<Real>, DV
 fn clarabel_with(
     p: &ContactProblem,
     objective: Objective,
-    legs: Option<&[LegTorque; 3]>,
+    legs: Option<&[LegTorque; MAX_FEET]>,
 ) -> Option<(Vec<Real>, Real)> {
     let l = Layout::new(p);
     let n = l.vars.len();
@@ -270,7 +274,7 @@ fn kkt_residual(p: &ContactProblem, s: &tripod_contact::Solution) -> Option<(Rea
 fn kkt_residual_with(
     p: &ContactProblem,
     s: &tripod_contact::Solution,
-    legs: Option<&[LegTorque; 3]>,
+    legs: Option<&[LegTorque; MAX_FEET]>,
 ) -> Option<(Real, Real)> {
     let l = Layout::new(p);
     let n = l.vars.len();
@@ -368,7 +372,11 @@ fn contact_strategy() -> impl Strategy<Value = Contact> {
 
 fn problem_strategy() -> impl Strategy<Value = ContactProblem> {
     (
-        proptest::array::uniform3((-0.15..0.15f64, -0.15..0.15f64, contact_strategy())),
+        proptest::array::uniform::<_, MAX_FEET>((
+            -0.15..0.15f64,
+            -0.15..0.15f64,
+            contact_strategy(),
+        )),
         any::<bool>(),
         (0.1..1.0f64, -0.05..0.05f64, -0.05..0.05f64, 0.0..0.08f64),
         proptest::array::uniform3(-3.0..3.0f64),
@@ -549,7 +557,7 @@ fn newton_solves_every_feasible_limit_active_problem() {
                         solver.last_path(),
                         Some(Path::Newton { warm: true, .. })
                     ));
-                    let d = (0..3).fold(0.0, |m: Real, i| {
+                    let d = (0..MAX_FEET).fold(0.0, |m: Real, i| {
                         m.max((again.feet[i].force - s.feet[i].force).norm())
                     });
                     assert!(d < 1e-9, "warm again differs by {d}");
@@ -558,7 +566,7 @@ fn newton_solves_every_feasible_limit_active_problem() {
                     q.required.moment *= 1.001;
                     if let Ok(w) = solver.solve(&q, Objective::MinNorm) {
                         let c = solve(&q, Objective::MinNorm).unwrap();
-                        let d = (0..3).fold(0.0, |m: Real, i| {
+                        let d = (0..MAX_FEET).fold(0.0, |m: Real, i| {
                             m.max((w.feet[i].force - c.feet[i].force).norm())
                                 .max((w.feet[i].moment - c.feet[i].moment).norm())
                         });
@@ -590,8 +598,8 @@ fn newton_solves_every_feasible_limit_active_problem() {
     assert_eq!(barrier, 0);
 }
 
-fn legs_strategy() -> impl Strategy<Value = [LegTorque; 3]> {
-    proptest::array::uniform3(
+fn legs_strategy() -> impl Strategy<Value = [LegTorque; MAX_FEET]> {
+    proptest::array::uniform::<_, MAX_FEET>(
         (
             proptest::array::uniform4(-0.15..0.15f64),
             proptest::array::uniform2(-0.3..0.3f64),
@@ -809,7 +817,7 @@ fn max_margin_with_resting_and_ideal_feet() {
     let rest = Contact::point(0.0, 0.6).unwrap();
     let c = cup(0.01, 10.0, 0.5);
     let tri = [(-0.1, -0.08), (0.12, -0.05), (0.0, 0.12)];
-    let feet = |k: [Contact; 3]| {
+    let feet = |k: [Contact; MAX_FEET]| {
         [
             foot(tri[0].0, tri[0].1, k[0]),
             foot(tri[1].0, tri[1].1, k[1]),
@@ -822,18 +830,18 @@ fn max_margin_with_resting_and_ideal_feet() {
         // On a floor over the support: holds with no holding force.
         (
             "resting feet, floor, inside",
-            problem(weight(1.0, inside, FLOOR), feet([rest; 3]), 1.5),
+            problem(weight(1.0, inside, FLOOR), feet([rest; MAX_FEET]), 1.5),
             Some(0.0),
         ),
         (
             "cups, floor, inside",
-            problem(weight(1.0, inside, FLOOR), feet([c; 3]), 1.5),
+            problem(weight(1.0, inside, FLOOR), feet([c; MAX_FEET]), 1.5),
             Some(0.0),
         ),
         // Outside: resting feet alone cannot hold; with one cup they can.
         (
             "resting feet, floor, outside",
-            problem(weight(1.0, outside, FLOOR), feet([rest; 3]), 1.5),
+            problem(weight(1.0, outside, FLOOR), feet([rest; MAX_FEET]), 1.5),
             None,
         ),
         (
@@ -1022,14 +1030,14 @@ fn min_torque_newton_agrees_with_the_barrier_and_clarabel() {
             solver.last_path(),
             Some(Path::Newton { warm: true, .. })
         ));
-        let d = (0..3).fold(0.0, |m: Real, i| {
+        let d = (0..MAX_FEET).fold(0.0, |m: Real, i| {
             m.max((again.feet[i].force - s.feet[i].force).norm())
                 .max((again.feet[i].moment - s.feet[i].moment).norm())
         });
         // The answers carry the round-off of `y = A' lambda + G' mu`, whose
         // terms (of the order of the torque multipliers) cancel: 1e-8 of the
         // largest force (measured: printed below).
-        let fmax = (0..3).fold(1.0, |m: Real, i| m.max(s.feet[i].force.norm()));
+        let fmax = (0..MAX_FEET).fold(1.0, |m: Real, i| m.max(s.feet[i].force.norm()));
         d_warm = d_warm.max(d / fmax);
         assert!(d < 1e-8 * fmax, "warm again differs by {d}");
         let mut q = p;
@@ -1037,7 +1045,7 @@ fn min_torque_newton_agrees_with_the_barrier_and_clarabel() {
         q.required.moment *= 1.001;
         if let Ok(wq) = solver.solve_min_torque(&q, &legs) {
             let c = solve_min_torque(&q, &legs).unwrap();
-            let d = (0..3).fold(0.0, |m: Real, i| {
+            let d = (0..MAX_FEET).fold(0.0, |m: Real, i| {
                 m.max((wq.feet[i].force - c.feet[i].force).norm())
                     .max((wq.feet[i].moment - c.feet[i].moment).norm())
             });
