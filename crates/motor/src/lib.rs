@@ -38,7 +38,7 @@
 //!
 //! # Dependencies
 //! Only `thiserror` (the error type) and `tripod-geometry` (for `Real`, the
-//! scalar every tripod crate speaks). The check of the paper's robot with
+//! scalar every tripod crate speaks, and `LEGS`). The check of the paper's robot with
 //! SG90s, which needs `tripod-config` and `tripod-sim`, is a test of
 //! `tripod-study` (`crates/study/tests/it/motor_paper.rs`): a crate's
 //! dev-dependencies point down the graph as its dependencies do.
@@ -49,6 +49,7 @@ mod load;
 pub use fastest::{Fastest, SearchError, SearchOptions, Verdict, fastest_cycle};
 pub use load::{JointLoad, JointReport, MotorCheck, MotorReport, Sample, Violation, joint_name};
 
+use tripod_geometry::LEGS;
 pub use tripod_geometry::Real;
 
 /// One kilogram-force centimetre in newton metres (`9.80665 N x 0.01 m`).
@@ -89,7 +90,7 @@ pub enum Error {
         time: Real,
     },
     /// A leg or joint index out of range.
-    #[error("leg {leg}, joint {joint} does not exist (allowed: legs 1..=3, joints 1..=2)")]
+    #[error("leg {leg}, joint {joint} does not exist (allowed: legs 1..={LEGS}, joints 1..=2)")]
     Index {
         /// Leg, 1-based.
         leg: usize,

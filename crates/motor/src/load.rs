@@ -2,6 +2,7 @@
 //! point and the first violation, without storing the samples.
 
 use crate::{Check, Error, Limit, Motor, Real};
+use tripod_geometry::LEGS;
 
 /// The name of a joint in messages: joint 1 is the hip (`theta2`), joint 2 the
 /// knee (`theta3`).
@@ -200,14 +201,14 @@ impl Violation {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotorCheck {
-    motors: [[Motor; 2]; 3],
-    loads: [[JointLoad; 2]; 3],
+    motors: [[Motor; 2]; LEGS],
+    loads: [[JointLoad; 2]; LEGS],
 }
 
 impl MotorCheck {
-    /// A check with `motors[leg][joint]` (0-based indices: leg 0..3, joint 0
+    /// A check with `motors[leg][joint]` (0-based indices: leg 0..LEGS, joint 0
     /// hip, 1 knee).
-    pub fn new(motors: [[Motor; 2]; 3]) -> Self {
+    pub fn new(motors: [[Motor; 2]; LEGS]) -> Self {
         Self {
             motors,
             loads: Default::default(),
@@ -216,12 +217,12 @@ impl MotorCheck {
 
     /// The same motor on every joint.
     pub fn uniform(motor: Motor) -> Self {
-        Self::new([[motor; 2]; 3])
+        Self::new([[motor; 2]; LEGS])
     }
 
     /// One motor on every hip, one on every knee.
     pub fn hip_knee(hip: Motor, knee: Motor) -> Self {
-        Self::new([[hip, knee]; 3])
+        Self::new([[hip, knee]; LEGS])
     }
 
     /// The motor of `leg`, `joint` (0-based).
@@ -249,7 +250,7 @@ impl MotorCheck {
         speed: Real,
         torque: Real,
     ) -> Result<Check, Error> {
-        if leg >= 3 || joint >= 2 {
+        if leg >= LEGS || joint >= 2 {
             return Err(Error::Index {
                 leg: leg + 1,
                 joint: joint + 1,
@@ -280,10 +281,10 @@ impl MotorCheck {
     pub fn add(
         &mut self,
         time: Real,
-        speeds: &[[Real; 2]; 3],
-        torques: &[[Real; 2]; 3],
+        speeds: &[[Real; 2]; LEGS],
+        torques: &[[Real; 2]; LEGS],
     ) -> Result<(), Error> {
-        for i in 0..3 {
+        for i in 0..LEGS {
             for j in 0..2 {
                 self.add_joint(i, j, time, speeds[i][j], torques[i][j])?;
             }
@@ -356,7 +357,7 @@ impl JointReport {
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotorReport {
     /// `joints[leg][joint]`, 0-based indices.
-    pub joints: [[JointReport; 2]; 3],
+    pub joints: [[JointReport; 2]; LEGS],
 }
 
 impl MotorReport {

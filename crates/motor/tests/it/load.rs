@@ -1,5 +1,6 @@
 //! The per-joint accumulator and the six-joint check with its verdict.
 
+use tripod_geometry::LEGS;
 use tripod_motor::{JointLoad, Limit, Motor, MotorCheck, MotorParams, Violation};
 
 fn hand() -> Motor {
@@ -44,7 +45,7 @@ fn joint_load_accumulates_rms_peaks_worst_and_first_violation() {
 #[test]
 fn verdict_names_leg_joint_time_and_numbers() {
     let mut c = MotorCheck::uniform(hand());
-    let zero = [[0.0; 2]; 3];
+    let zero = [[0.0; 2]; LEGS];
     c.add(0.0, &zero, &zero).unwrap();
     // leg 2 hip brakes beyond stall at t = 0.5; leg 3 knee motors past the
     // line at t = 0.75 (later, so not the one reported).
@@ -87,10 +88,10 @@ fn thermal_violation_when_rms_exceeds_rated() {
     // leg 3 hip holds 1.1 N m.
     for k in 0..10 {
         let t = k as f64 * 0.1;
-        let mut tau = [[0.0; 2]; 3];
+        let mut tau = [[0.0; 2]; LEGS];
         tau[0][1] = 1.2;
         tau[2][0] = 1.1;
-        c.add(t, &[[0.0; 2]; 3], &tau).unwrap();
+        c.add(t, &[[0.0; 2]; LEGS], &tau).unwrap();
     }
     let r = c.report();
     let v = r.verdict().unwrap_err();
@@ -108,14 +109,15 @@ fn thermal_violation_when_rms_exceeds_rated() {
 #[test]
 fn inside_everywhere_is_ok_and_errors_name_the_joint() {
     let mut c = MotorCheck::uniform(hand());
-    c.add(0.0, &[[1.0; 2]; 3], &[[0.5; 2]; 3]).unwrap();
+    c.add(0.0, &[[1.0; 2]; LEGS], &[[0.5; 2]; LEGS]).unwrap();
     assert!(c.report().verdict().is_ok());
-    let e = c.add_joint(3, 0, 0.0, 0.0, 0.0).unwrap_err().to_string();
-    assert!(e.contains("leg 4, joint 1 does not exist"), "{e}");
-    let mut speeds = [[0.0; 2]; 3];
+    let e = c.add_joint(LEGS, 0, 0.0, 0.0, 0.0).unwrap_err().to_string();
+    let want = format!("leg {}, joint 1 does not exist", LEGS + 1);
+    assert!(e.contains(&want), "{e}");
+    let mut speeds = [[0.0; 2]; LEGS];
     speeds[1][1] = f64::NAN;
     let e = c
-        .add(0.25, &speeds, &[[0.0; 2]; 3])
+        .add(0.25, &speeds, &[[0.0; 2]; LEGS])
         .unwrap_err()
         .to_string();
     assert!(e.contains("leg 2, joint 2, t = 0.25 s"), "{e}");
