@@ -56,6 +56,7 @@ use std::path::Path;
 
 pub use tripod_dynamics::DynamicsParams;
 pub use tripod_gait::{GaitParams, Start};
+use tripod_geometry::LEGS;
 pub use tripod_geometry::{Real, Vec3};
 pub use tripod_kinematics::Robot;
 
@@ -120,7 +121,7 @@ pub struct Stability {
     /// is `dynamics.gravity`.
     pub gravity: Vec3,
     /// Per leg; an ideal point contact where `legs[i].contact` is absent.
-    pub contacts: [tripod_contact::Contact; 3],
+    pub contacts: [tripod_contact::Contact; LEGS],
     /// The safety factor `S` (default 1.5, `docs/stability.md` section 3).
     pub safety_factor: Real,
     /// How the required wrench is shared among the feet.
@@ -142,12 +143,12 @@ pub struct NamedMotor {
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotorSet {
     /// `joints[leg][joint]`.
-    pub joints: [[NamedMotor; 2]; 3],
+    pub joints: [[NamedMotor; 2]; LEGS],
 }
 
 impl MotorSet {
     /// The motors alone, as `tripod_motor::MotorCheck::new` takes them.
-    pub fn motors(&self) -> [[tripod_motor::Motor; 2]; 3] {
+    pub fn motors(&self) -> [[tripod_motor::Motor; 2]; LEGS] {
         std::array::from_fn(|i| std::array::from_fn(|j| self.joints[i][j].motor))
     }
 }

@@ -9,7 +9,7 @@ use serde::Deserialize;
 use serde::de::{Deserializer, Error as _, IgnoredAny, SeqAccess, Visitor};
 use std::marker::PhantomData;
 use toml::Spanned;
-use tripod_geometry::Real;
+use tripod_geometry::{LEGS, Real};
 
 pub(crate) type S<T> = Spanned<T>;
 
@@ -375,7 +375,7 @@ fn fixed_feet() -> S<RawMode> {
     Spanned::new(0..0, RawMode::FixedFeet)
 }
 fn swing_order() -> S<Vec<i64>> {
-    Spanned::new(0..0, vec![1, 2, 3])
+    Spanned::new(0..0, (1..=LEGS as i64).collect())
 }
 fn blend_k() -> S<Real> {
     Spanned::new(0..0, 1.05)

@@ -7,7 +7,7 @@ use crate::Error;
 use crate::bounds;
 use crate::raw::{RawDynamics, RawModel, RawReactions};
 use tripod_dynamics::{DynamicsParams, ReactionRule, TorqueModel, TrunkInertia};
-use tripod_geometry::Vec2;
+use tripod_geometry::{LEGS, Vec2};
 
 pub(super) fn dynamics(
     cx: &Ctx<'_>,
@@ -28,6 +28,6 @@ pub(super) fn dynamics(
         },
         gravity: Vec2::new(g[0], g[1]),
         trunk,
-        links: [[links[0].inertia, links[1].inertia]; 3],
+        links: [[links[0].inertia, links[1].inertia]; LEGS],
     })
 }

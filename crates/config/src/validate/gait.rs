@@ -10,7 +10,7 @@ use crate::raw::{
 };
 use std::ops::Range;
 use tripod_gait::{Along, Footholds, GaitMode, GaitParams, Heading, Path, PathPlan, Side, Start};
-use tripod_geometry::{Real, Vec2};
+use tripod_geometry::{LEGS, Real, Vec2};
 
 pub(super) fn gait(cx: &Ctx<'_>, g: &RawGait) -> Result<GaitParams, Error> {
     let stroke = cx.num(&g.stroke, "gait.stroke", &bounds::STROKE)?;
@@ -19,20 +19,17 @@ pub(super) fn gait(cx: &Ctx<'_>, g: &RawGait) -> Result<GaitParams, Error> {
     let order = g.swing_order.get_ref();
     let mut sorted = order.clone();
     sorted.sort_unstable();
-    if sorted != [1, 2, 3] {
+    if !sorted.iter().copied().eq(1..=LEGS as i64) {
         let shown: Vec<String> = order.iter().map(i64::to_string).collect();
+        let legs: Vec<String> = (1..=LEGS).map(|l| l.to_string()).collect();
         return Err(cx.value_err(
             g.swing_order.span(),
             "gait.swing_order",
             format!("[{}]", shown.join(", ")),
-            "a permutation of [1, 2, 3]".into(),
+            format!("a permutation of [{}]", legs.join(", ")),
         ));
     }
-    let swing_order = [
-        order[0] as usize - 1,
-        order[1] as usize - 1,
-        order[2] as usize - 1,
-    ];
+    let swing_order = std::array::from_fn(|k| order[k] as usize - 1);
     let d = cx.arr(&g.direction, "gait.direction", &bounds::DIRECTION)?;
     let dir = Vec2::new(d[0], d[1]);
     if dir.norm() < bounds::DIRECTION_NORM_MIN {
@@ -50,14 +47,15 @@ pub(super) fn gait(cx: &Ctx<'_>, g: &RawGait) -> Result<GaitParams, Error> {
         None => 0.0,
         Some(v) => {
             let x = cx.num(v, "gait.transfer_time", &bounds::TRANSFER_TIME)?;
-            let stage = cycle_time / 3.0;
+            // One stage per leg: each stage is one leg's swing.
+            let stage = cycle_time / LEGS as Real;
             if x >= stage {
                 return Err(cx.value_err(
                     v.span(),
                     "gait.transfer_time",
                     number(x),
                     format!(
-                        "0 up to (not including) gait.cycle_time / 3 = {} s",
+                        "0 up to (not including) gait.cycle_time / {LEGS} = {} s",
                         number(stage)
                     ),
                 ));

@@ -7,7 +7,7 @@ use crate::fmt::{number, quoted};
 use crate::raw::{RawMotor, RawMotors, S};
 use crate::{Error, MotorSet, NamedMotor};
 use std::ops::Range;
-use tripod_geometry::Real;
+use tripod_geometry::{LEGS, Real};
 
 /// `[motors]`: `all` alone, or `hip` and `knee` together; then each
 /// `[[motors.override]]` replaces one joint of one leg.
@@ -50,7 +50,7 @@ pub(super) fn motors(cx: &Ctx<'_>, raw: &S<RawMotors>) -> Result<MotorSet, Error
             ));
         }
     };
-    let mut joints = [base.clone(), base.clone(), base];
+    let mut joints: [_; LEGS] = std::array::from_fn(|_| base.clone());
     for (i, o) in m.overrides.iter().enumerate() {
         let key = format!("motors.override[{}]", i + 1);
         let t = o.get_ref();
@@ -59,16 +59,16 @@ pub(super) fn motors(cx: &Ctx<'_>, raw: &S<RawMotors>) -> Result<MotorSet, Error
                 o.span(),
                 &format!("{key}.leg"),
                 "missing".into(),
-                "a leg number, 1 to 3".into(),
+                format!("a leg number, 1 to {LEGS}"),
             ));
         };
         let l = *leg.get_ref();
-        if !(1..=3).contains(&l) {
+        if !(1..=LEGS as i64).contains(&l) {
             return Err(cx.value_err(
                 leg.span(),
                 &format!("{key}.leg"),
                 l.to_string(),
-                "a leg number, 1 to 3".into(),
+                format!("a leg number, 1 to {LEGS}"),
             ));
         }
         let joint = match t.joint.as_ref().map(|j| (j, j.get_ref().as_str())) {

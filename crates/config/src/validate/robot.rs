@@ -9,7 +9,7 @@ use crate::fmt::{number, numbers};
 use crate::raw::{RawBranch, RawLeg, RawLink, RawStart, RawTrunk, RawWorkspace, S};
 use tripod_dynamics::{LinkInertia, TrunkInertia};
 use tripod_gait::Start;
-use tripod_geometry::{Real, Vec2, Vec3};
+use tripod_geometry::{LEGS, Real, Vec2, Vec3};
 use tripod_kinematics::{Branch, BranchChoice, JointLimit, Leg, LegParams, Robot, WorkspaceRule};
 
 /// The trunk's checked values.
@@ -106,7 +106,7 @@ pub(super) fn workspace(cx: &Ctx<'_>, raw: &RawWorkspace) -> Result<WorkspaceRul
     })
 }
 
-/// The three legs, alike but for their mounting angles, and the robot they
+/// The `LEGS` legs, alike but for their mounting angles, and the robot they
 /// make.
 pub(super) fn legs(
     cx: &Ctx<'_>,
@@ -116,17 +116,17 @@ pub(super) fn legs(
     workspace: WorkspaceRule,
 ) -> Result<Robot, Error> {
     let legs_raw = raw.get_ref();
-    if legs_raw.len() != 3 {
+    if legs_raw.len() != LEGS {
         return Err(cx.value_err(
             raw.span(),
             "legs",
             format!("{} legs", legs_raw.len()),
-            "exactly 3 [[legs]] tables".into(),
+            format!("exactly {LEGS} [[legs]] tables"),
         ));
     }
     let hip_offset = trunk.side / (2.0 * (3.0 as Real).sqrt());
-    let mut mounts = [0.0; 3];
-    let mut legs = Vec::with_capacity(3);
+    let mut mounts = [0.0; LEGS];
+    let mut legs = Vec::with_capacity(LEGS);
     for (i, l) in legs_raw.iter().enumerate() {
         let key = format!("legs[{}].mount_deg", i + 1);
         mounts[i] = cx.num(&l.mount_deg, &key, &bounds::MOUNT_DEG)?;
@@ -142,11 +142,11 @@ pub(super) fn legs(
         .map_err(|e| cx.infeasible(l.mount_deg.span(), &key, e))?;
         legs.push(leg);
     }
-    let legs: [Leg; 3] = legs
+    let legs: [Leg; LEGS] = legs
         .try_into()
-        .map_err(|_| cx.value_err(raw.span(), "legs", "?".into(), "exactly 3".into()))?;
+        .map_err(|_| cx.value_err(raw.span(), "legs", "?".into(), format!("exactly {LEGS}")))?;
     Robot::new(legs, workspace).map_err(|e| {
-        let i = e.leg().unwrap_or(1).clamp(1, 3) - 1;
+        let i = e.leg().unwrap_or(1).clamp(1, LEGS) - 1;
         let key = format!("legs[{}].mount_deg", i + 1);
         let span = legs_raw[i].mount_deg.span();
         match e {
@@ -172,9 +172,9 @@ pub(super) fn start(
 ) -> Result<Start, Error> {
     let cg = cx.arr(&raw.cg, "start.cg", &bounds::POSITION)?;
     let body = Vec3::new(cg[0], cg[1], cg[2]);
-    let mut feet = [Vec2::zeros(); 3];
-    let mut branches = [BranchChoice::Auto; 3];
-    for (i, l) in legs.iter().enumerate().take(3) {
+    let mut feet = [Vec2::zeros(); LEGS];
+    let mut branches = [BranchChoice::Auto; LEGS];
+    for (i, l) in legs.iter().enumerate().take(LEGS) {
         let key = format!("legs[{}].foot", i + 1);
         let f = cx.arr(&l.foot, &key, &bounds::POSITION)?;
         let drop = cg[2] - f[2];

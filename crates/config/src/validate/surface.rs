@@ -9,7 +9,7 @@ use crate::locate::line_col;
 use crate::raw::{RawConfig, RawContact, RawContactModel, RawObjective, RawSurface, S};
 use toml::Spanned;
 use tripod_dynamics::DynamicsParams;
-use tripod_geometry::{Real, Vec2, Vec3};
+use tripod_geometry::{LEGS, Real, Vec2, Vec3};
 
 /// `[surface]` and `legs[i].contact`: `None` when the config has neither.
 /// `surface.gravity` sets `dynamics.gravity` to its in-plane part when that
@@ -66,8 +66,8 @@ pub(super) fn stability(
         RawObjective::MinTorque => tripod_contact::Objective::MinTorque,
         RawObjective::MaxMargin => tripod_contact::Objective::MaxMargin,
     };
-    let mut contacts = [tripod_contact::Contact::IDEAL_POINT; 3];
-    for (i, leg) in raw.legs.get_ref().iter().enumerate().take(3) {
+    let mut contacts = [tripod_contact::Contact::IDEAL_POINT; LEGS];
+    for (i, leg) in raw.legs.get_ref().iter().enumerate().take(LEGS) {
         if let Some(c) = &leg.contact {
             contacts[i] = contact(cx, c, i)?;
         }

@@ -3,7 +3,8 @@
 //! stated in docs/cli.md, arbitrary values never panic.
 
 use proptest::prelude::*;
-use tripod_config::{PAPER_ROBOT_TOML, bounds, paper_robot, parse};
+use tripod_config::{PAPER_ROBOT_TOML, Real, bounds, paper_robot, parse};
+use tripod_geometry::LEGS;
 
 const MODE: &str = "mode = \"fixed-feet\"\n";
 
@@ -98,7 +99,7 @@ proptest! {
             .replace("NaN", "nan");
         if let Ok(c) = parse("fuzz.toml", &text) {
             let t = c.gait.transfer_time;
-            prop_assert!(t >= 0.0 && t < c.gait.cycle_time / 3.0, "{t}");
+            prop_assert!(t >= 0.0 && t < c.gait.cycle_time / LEGS as Real, "{t}");
         }
     }
 }
