@@ -2,7 +2,7 @@
 
 use crate::Tick;
 use tripod_gait::Phase;
-use tripod_geometry::Real;
+use tripod_geometry::{LEGS, Real};
 
 /// Minimum, maximum and RMS of one torque component of one joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,12 +91,12 @@ pub struct JointStats {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Stats {
     /// `joints[leg][joint]`.
-    pub joints: [[JointStats; 2]; 3],
+    pub joints: [[JointStats; 2]; LEGS],
     /// Largest |foot force| per leg, N.
-    pub peak_foot_force: [Real; 3],
+    pub peak_foot_force: [Real; LEGS],
     /// Largest distance of each support foot from its contact point, m
     /// (filled by the caller through [`Stats::add_slide`]).
-    pub slide: [Real; 3],
+    pub slide: [Real; LEGS],
     /// Ticks seen.
     pub ticks: usize,
 }

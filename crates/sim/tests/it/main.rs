@@ -7,7 +7,7 @@ mod turning;
 use tripod_config::{RobotConfig, paper_robot};
 use tripod_dynamics::{ReactionRule, TorqueModel};
 use tripod_gait::{GaitMode, Phase};
-use tripod_geometry::{Real, Vec2};
+use tripod_geometry::{LEGS, Real, Vec2};
 use tripod_sim::{Controller, Error, Stats, Tick, TickData, run, tick};
 
 fn controller(
@@ -113,7 +113,7 @@ fn parts_sum_to_the_total_and_swing_feet_carry_nothing() {
     let mut out = Tick::default();
     for k in 0..=600 {
         tick(&ctrl, &mut data, k as Real * 1e-2, &mut out).unwrap();
-        for i in 0..3 {
+        for i in 0..LEGS {
             let p = out.torques.legs[i];
             for j in 0..2 {
                 let sum = p.inertial[j] + p.coriolis[j] + p.gravity[j] + p.body[j] + p.foot[j];
@@ -159,27 +159,27 @@ fn joint_power_equals_the_rate_of_change_of_leg_energy() {
             out.torques.legs[i].total[0] * s.qd[0] + out.torques.legs[i].total[1] * s.qd[1]
         };
         // Integral form over the whole cycle (trapezoid, 1 ms): error O(dt^2).
-        let mut work = [0.0; 3];
-        let mut prev: Option<[Real; 3]> = None;
-        let mut e0 = [0.0; 3];
+        let mut work = [0.0; LEGS];
+        let mut prev: Option<[Real; LEGS]> = None;
+        let mut e0 = [0.0; LEGS];
         let mut scale: Real = 0.0;
         for k in 0..=6000 {
             tick(&ctrl, &mut data, k as Real * dt, &mut out).unwrap();
-            let p: [Real; 3] = std::array::from_fn(|i| power(&out, i));
+            let p: [Real; LEGS] = std::array::from_fn(|i| power(&out, i));
             if let Some(pp) = prev {
-                for i in 0..3 {
+                for i in 0..LEGS {
                     work[i] += 0.5 * (pp[i] + p[i]) * dt;
                 }
             } else {
                 e0 = std::array::from_fn(|i| energy(&out, i));
             }
-            for i in 0..3 {
+            for i in 0..LEGS {
                 scale = scale.max(p[i].abs());
             }
             prev = Some(p);
         }
-        let e1: [Real; 3] = std::array::from_fn(|i| energy(&out, i));
-        for i in 0..3 {
+        let e1: [Real; LEGS] = std::array::from_fn(|i| energy(&out, i));
+        for i in 0..LEGS {
             let de = e1[i] - e0[i];
             assert!(
                 (work[i] - de).abs() < 1e-6 * scale * 6.0,
@@ -189,7 +189,7 @@ fn joint_power_equals_the_rate_of_change_of_leg_energy() {
             );
         }
         // Pointwise, in the middle of each stage's linear segment.
-        for stage in 0..3 {
+        for stage in 0..LEGS {
             let t = (stage as Real + 0.5) * ctrl.gait().stage_time();
             let h = 1e-4;
             let mut a = Tick::default();
@@ -197,7 +197,7 @@ fn joint_power_equals_the_rate_of_change_of_leg_energy() {
             tick(&ctrl, &mut data, t - h, &mut a).unwrap();
             tick(&ctrl, &mut data, t + h, &mut b).unwrap();
             tick(&ctrl, &mut data, t, &mut out).unwrap();
-            for i in 0..3 {
+            for i in 0..LEGS {
                 let rate = (energy(&b, i) - energy(&a, i)) / (2.0 * h);
                 let p = power(&out, i);
                 assert!(
@@ -238,7 +238,7 @@ fn torques_from_the_gaits_link_directions_equal_torques_from_angles() {
             );
             tripod_dynamics::robot_torques(ctrl.dynamics(), &mut ddata, &state, &mut reference)
                 .unwrap();
-            for i in 0..3 {
+            for i in 0..LEGS {
                 for j in 0..2 {
                     let (a, b) = (out.torques.legs[i].total[j], reference.legs[i].total[j]);
                     assert!(
@@ -272,7 +272,7 @@ fn stats_match_the_ticks_they_saw() {
         stats.add(t);
     }
     assert_eq!(stats.ticks, n);
-    for i in 0..3 {
+    for i in 0..LEGS {
         for j in 0..2 {
             let tot: Vec<Real> = buf.iter().map(|t| t.torques.legs[i].total[j]).collect();
             let max = tot.iter().cloned().fold(Real::NEG_INFINITY, Real::max);

@@ -4,7 +4,7 @@
 
 use tripod_config::{RobotConfig, paper_robot, parse};
 use tripod_gait::{Gait, GaitMode, GaitSample, Phase, smoothstep};
-use tripod_geometry::Real;
+use tripod_geometry::{LEGS, Real};
 use tripod_sim::{Controller, Tick, TickData, tick};
 
 const ARC90: &str = include_str!("../../../../configs/hazra-hui-arc90.toml");
@@ -33,10 +33,13 @@ fn ticks(cfg: &RobotConfig, cycles: usize, rate: Real) -> Vec<Tick> {
 
 /// The largest change between consecutive samples of `f` over the run, per
 /// leg and joint, with the time it ends at.
-fn largest_steps(run: &[Tick], f: impl Fn(&Tick, usize, usize) -> Real) -> [[(Real, Real); 2]; 3] {
-    let mut m = [[(0.0, 0.0); 2]; 3];
+fn largest_steps(
+    run: &[Tick],
+    f: impl Fn(&Tick, usize, usize) -> Real,
+) -> [[(Real, Real); 2]; LEGS] {
+    let mut m = [[(0.0, 0.0); 2]; LEGS];
     for w in run.windows(2) {
-        for i in 0..3 {
+        for i in 0..LEGS {
             for j in 0..2 {
                 let d = (f(&w[1], i, j) - f(&w[0], i, j)).abs();
                 if d > m[i][j].0 {
@@ -62,7 +65,7 @@ fn motion(t: &Tick, i: usize, j: usize) -> Real {
     t.torques.legs[i].total[j] - t.torques.legs[i].foot[j]
 }
 
-fn max_of(m: &[[(Real, Real); 2]; 3]) -> Real {
+fn max_of(m: &[[(Real, Real); 2]; LEGS]) -> Real {
     m.iter().flatten().map(|x| x.0).fold(0.0, Real::max)
 }
 
@@ -123,7 +126,7 @@ fn the_weights_follow_the_smooth_profile_and_stay_in_range() {
                 }
             }
             assert!(support >= 1.0 - 1e-12, "{name} t = {t}: {support}");
-            let tau = t - (s.cycle * 3 + s.stage) as Real * gait.stage_time();
+            let tau = t - (s.cycle * LEGS + s.stage) as Real * gait.stage_time();
             if tau < TX && t < gait.duration() {
                 assert!(
                     s.legs.iter().all(|l| l.phase == Phase::Support),
@@ -134,9 +137,9 @@ fn the_weights_follow_the_smooth_profile_and_stay_in_range() {
             prev = s;
         }
         // Every stage opens with its transfer.
-        let want = 3 * cycles * (TX * rate) as usize;
+        let want = LEGS * cycles * (TX * rate) as usize;
         assert!(
-            three_feet.abs_diff(want) <= 3 * cycles,
+            three_feet.abs_diff(want) <= LEGS * cycles,
             "{name}: {three_feet} vs {want}"
         );
     }
@@ -187,7 +190,7 @@ fn load_transfer_removes_the_torque_steps_at_the_phase_changes() {
     let steps_on = largest_steps(&on, total);
     let motion_on = max_of(&largest_steps(&on, motion));
     let bound = 2.0 * 1.5 * dt / TX * jump + motion_on;
-    for i in 0..3 {
+    for i in 0..LEGS {
         for j in 0..2 {
             let (d, t) = steps_on[i][j];
             assert!(
@@ -217,7 +220,7 @@ fn with_load_transfer_the_foot_torques_are_continuous() {
         let cfg = with_transfer(paper_robot(), GaitMode::FixedFeet, tx);
         let a = largest_steps(&ticks(&cfg, 1, 1000.0), foot);
         let b = largest_steps(&ticks(&cfg, 1, 2000.0), foot);
-        for i in 0..3 {
+        for i in 0..LEGS {
             for j in 0..2 {
                 let ratio = b[i][j].0 / a[i][j].0;
                 if continuous {

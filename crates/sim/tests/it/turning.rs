@@ -3,7 +3,7 @@
 //! cycle.
 
 use tripod_config::parse;
-use tripod_geometry::{Real, Vec2};
+use tripod_geometry::{LEGS, Real, Vec2};
 use tripod_sim::{Controller, Tick, TickData, tick};
 
 const ARC90: &str = include_str!("../../../../configs/hazra-hui-arc90.toml");
@@ -52,7 +52,7 @@ fn energy(ctrl: &Controller, t: &Tick) -> Real {
 fn power(t: &Tick) -> (Real, Real) {
     let mut p = 0.0;
     let mut size = 0.0;
-    for i in 0..3 {
+    for i in 0..LEGS {
         for j in 0..2 {
             let x = t.torques.legs[i].total[j] * t.gait.legs[i].qd[j];
             p += x;
@@ -82,8 +82,8 @@ fn the_whole_robot_energy_balance_holds_along_a_turning_cycle() {
         };
         let stage = ctrl.gait().stage_time();
         let mut turned: Real = 0.0;
-        for k in 0..3 {
-            let t0 = (3 * c + k) as Real * stage;
+        for k in 0..LEGS {
+            let t0 = (LEGS * c + k) as Real * stage;
             // Pointwise, away from the stage's ends and the LSPB's blend
             // boundaries (where accelerations, so the power, step).
             let h = 1e-4;
@@ -143,7 +143,7 @@ fn the_heading_reaches_the_dynamics() {
     tick(&ctrl, &mut data, 31.0, &mut out).unwrap();
     assert!(out.gait.heading > 0.5);
     let mut st = tripod_dynamics::RobotState::default();
-    for i in 0..3 {
+    for i in 0..LEGS {
         st.poses[i] = out.gait.legs[i].pose;
         st.rates[i] = tripod_kinematics::JointRates {
             qd: out.gait.legs[i].qd,
@@ -156,7 +156,7 @@ fn the_heading_reaches_the_dynamics() {
     let mut straight = tripod_dynamics::RobotTorques::default();
     tripod_dynamics::robot_torques(ctrl.dynamics(), &mut ws, &st, &mut straight).unwrap();
     let differs =
-        (0..3).any(|i| (straight.legs[i].total[0] - out.torques.legs[i].total[0]).abs() > 1e-6);
+        (0..LEGS).any(|i| (straight.legs[i].total[0] - out.torques.legs[i].total[0]).abs() > 1e-6);
     assert!(differs, "the torques ignore the heading");
 }
 
