@@ -6,7 +6,7 @@ use crate::{
 };
 use std::io::{Read, Write};
 use std::path::Path;
-use tripod_geometry::{Real, Vec2, Vec3};
+use tripod_geometry::{LEGS, Real, Vec2, Vec3};
 
 /// The fields of one leg, after `legL_`, in order; the torque columns
 /// (`tauJ_{component}_Nm`) follow `slide_m`, then the force.
@@ -37,7 +37,7 @@ const HEAD_FIELDS: [&str; 7] = [
 /// Fields per leg: the 13 above, 2 joints x 6 torque parts, 2 force components.
 const PER_LEG: usize = LEG_FIELDS.len() + 2 * COMPONENTS.len() + 2;
 /// Fields per row.
-const WIDTH: usize = HEAD_FIELDS.len() + 3 * PER_LEG;
+const WIDTH: usize = HEAD_FIELDS.len() + LEGS * PER_LEG;
 /// The optional last column: the trunk's heading (issue 12), written only
 /// by [`CsvWriter::with_heading`] (a run whose trunk turns), so that a
 /// straight climb's CSV stays as it was.
@@ -50,7 +50,7 @@ pub const HEADING_COLUMN: &str = "heading_rad";
 /// and every part of [`COMPONENTS`], `legL_force_x_N`, `legL_force_y_N`.
 pub fn columns() -> Vec<String> {
     let mut c: Vec<String> = HEAD_FIELDS.iter().map(|s| s.to_string()).collect();
-    for l in 1..=3 {
+    for l in 1..=LEGS {
         for name in LEG_FIELDS {
             c.push(format!("leg{l}_{name}"));
         }
@@ -93,7 +93,7 @@ const STAB_LEG: [&str; 11] = [
 /// every leg field is empty at a falling sample.
 pub fn stability_columns() -> Vec<String> {
     let mut c: Vec<String> = STAB_HEAD.iter().map(|s| s.to_string()).collect();
-    for l in 1..=3 {
+    for l in 1..=LEGS {
         for name in STAB_LEG {
             c.push(format!("leg{l}_{name}"));
         }
@@ -279,7 +279,7 @@ impl<W: Write> CsvWriter<W> {
             };
             opt(st.safety_factor)?;
             opt(st.line_moment)?;
-            for i in 0..3 {
+            for i in 0..LEGS {
                 match &st.legs {
                     Some(legs) => {
                         for v in stab_numbers(&legs[i]) {
@@ -432,8 +432,8 @@ pub fn read_csv<R: Read>(source: &str, reader: R) -> Result<Vec<Sample>, Error> 
         let mut s = Sample {
             t: num(0)?,
             cycle: int(1, usize::MAX)?,
-            stage: int(2, 3)?,
-            swing_leg: int(3, 3)?,
+            stage: int(2, LEGS)?, // one stage per leg
+            swing_leg: int(3, LEGS)?,
             body: Vec3::new(num(4)?, num(5)?, num(6)?),
             ..Sample::default()
         };
@@ -473,7 +473,7 @@ pub fn read_csv<R: Read>(source: &str, reader: R) -> Result<Vec<Sample>, Error> 
             let legs = if falls && !any_leg {
                 None
             } else {
-                let mut legs = [LegStability::default(); 3];
+                let mut legs = [LegStability::default(); LEGS];
                 for (i, leg) in legs.iter_mut().enumerate() {
                     let at = first + i * STAB_LEG.len();
                     let need = |k: usize| -> Result<Real, Error> {

@@ -31,6 +31,7 @@
 //! # Example
 //! ```
 //! use tripod_record::{CsvWriter, Run, Sample, read_csv};
+//! use tripod_geometry::LEGS;
 //! use tripod_sim::{Controller, Tick, TickData};
 //! let cfg = tripod_config::paper_robot();
 //! let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
@@ -39,7 +40,7 @@
 //! let mut samples = Vec::new();
 //! for k in 0..=60 {
 //!     tripod_sim::tick(&ctrl, &mut data, k as f64 * 0.1, &mut tick).unwrap();
-//!     let s = Sample::from_tick(&tick, [0.0; 3]);
+//!     let s = Sample::from_tick(&tick, [0.0; LEGS]);
 //!     csv.write(&s).unwrap();
 //!     samples.push(s);
 //! }
@@ -60,7 +61,7 @@ pub use tripod_gait::GaitMode;
 
 use tripod_dynamics::{RobotTorques, TorqueParts};
 use tripod_gait::{GaitSample, LegState, Phase};
-use tripod_geometry::{Real, Vec2, Vec3};
+use tripod_geometry::{LEGS, Real, Vec2, Vec3};
 use tripod_sim::{ComponentStats, JointStats, Stats, Tick};
 
 /// The name of a run's time series in its folder.
@@ -169,7 +170,7 @@ pub struct Sample {
     /// that never turns (the CSV has its column only for a run that turns).
     pub heading: Real,
     /// Per leg; index 0 is leg 1.
-    pub legs: [LegSample; 3],
+    pub legs: [LegSample; LEGS],
     /// The stability outputs (issue 11), when the run's config has
     /// contacts (`[surface]` or a `legs[i].contact`); `None` otherwise.
     pub stability: Option<StabilitySample>,
@@ -229,13 +230,13 @@ pub struct StabilitySample {
     /// terms), N m.
     pub line_moment: Option<Real>,
     /// Per leg; `None` when the robot falls (no admissible wrench to report).
-    pub legs: Option<[LegStability; 3]>,
+    pub legs: Option<[LegStability; LEGS]>,
 }
 
 impl Sample {
     /// The sample of one control tick, with each support foot's slide from
     /// its contact point (m; the caller measures it against the gait).
-    pub fn from_tick(tick: &Tick, slides: [Real; 3]) -> Self {
+    pub fn from_tick(tick: &Tick, slides: [Real; LEGS]) -> Self {
         let g = &tick.gait;
         Self {
             t: g.t,
@@ -460,10 +461,10 @@ impl Run {
 /// The total-torque range of joint `j` (0 hip, 1 knee) over all legs in
 /// `stats`, N m.
 pub fn total_range(stats: &Stats, j: usize) -> (Real, Real) {
-    let lo = (0..3)
+    let lo = (0..LEGS)
         .map(|l| stats.joints[l][j].total.min)
         .fold(Real::INFINITY, Real::min);
-    let hi = (0..3)
+    let hi = (0..LEGS)
         .map(|l| stats.joints[l][j].total.max)
         .fold(Real::NEG_INFINITY, Real::max);
     (lo, hi)

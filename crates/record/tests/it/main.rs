@@ -3,6 +3,7 @@
 //! the manifest round-trips.
 
 use std::sync::OnceLock;
+use tripod_geometry::LEGS;
 use tripod_record::{CsvWriter, Error, Run, Sample, Settings, columns, read_csv};
 use tripod_sim::{Controller, Stats, Tick, TickData};
 
@@ -129,10 +130,10 @@ fn the_header_is_the_documented_column_list() {
     let m = made();
     let first = m.csv.lines().next().unwrap();
     assert_eq!(first, columns().join(","));
-    assert_eq!(columns().len(), 7 + 3 * 27);
+    assert_eq!(columns().len(), 7 + LEGS * 27);
     assert_eq!(columns()[7], "leg1_phase");
     assert_eq!(columns()[20], "leg1_tau1_inertial_Nm");
-    assert_eq!(columns()[7 + 3 * 27 - 1], "leg3_force_y_N");
+    assert_eq!(columns()[7 + LEGS * 27 - 1], format!("leg{LEGS}_force_y_N"));
 }
 
 /// The CSV with field `column` of data row `row` (1-based) replaced.
@@ -495,7 +496,7 @@ mod stability_group {
         let mut names = columns();
         names.extend(stability_columns());
         assert_eq!(header, names.join(","));
-        assert_eq!(stability_columns().len(), 3 + 3 * 11);
+        assert_eq!(stability_columns().len(), 3 + LEGS * 11);
         let back = read_csv("s.csv", text.as_bytes()).unwrap();
         assert_eq!(back, samples);
         // Without the group the samples carry none.
