@@ -4,7 +4,7 @@
 use crate::RobotConfig;
 use std::fmt::Write as _;
 use tripod_config::fmt::markup as esc;
-use tripod_kinematics::Vec3;
+use tripod_kinematics::{LEGS, Vec3};
 use tripod_record::Run;
 
 /// The scene's size, px.
@@ -21,7 +21,7 @@ pub(crate) const MAX_FRAMES: usize = 1500;
 pub(crate) const BAR_W: f64 = SCENE_W - MARGIN_L - MARGIN_R;
 
 /// Leg colours (as the still pictures') and the swing highlight.
-pub(crate) const LEG_CSS: [&str; 3] = ["#1b9e77", "#d95f02", "#7570b3"];
+pub(crate) const LEG_CSS: [&str; LEGS] = ["#1b9e77", "#d95f02", "#7570b3"];
 const SWING_CSS: &str = "#e7298a";
 /// The dash pattern of a swinging leg.
 pub(crate) const SWING_DASH: &str = "10 6";
@@ -39,17 +39,17 @@ pub(crate) struct Frame {
     /// The trunk's corners, `"x,y x,y x,y"`.
     pub trunk: String,
     /// Per leg, hip-knee-foot, `"x,y x,y x,y"`.
-    pub legs: [String; 3],
+    pub legs: [String; LEGS],
     /// Per leg, the foot, px.
-    pub feet: [[f64; 2]; 3],
+    pub feet: [[f64; 2]; LEGS],
     /// The CG, px.
     pub body: [f64; 2],
     /// Per leg, whether it swings.
-    pub swing: [bool; 3],
+    pub swing: [bool; LEGS],
     /// Per leg, joint angles, rad.
-    pub q: [[f64; 2]; 3],
+    pub q: [[f64; 2]; LEGS],
     /// Per leg, total joint torques, N m.
-    pub tau: [[f64; 2]; 3],
+    pub tau: [[f64; 2]; LEGS],
 }
 
 /// Maps the wall (m) to scene pixels, equal scales, y up.
@@ -93,8 +93,8 @@ pub(crate) struct Frames {
     pub duration: f64,
     pub frames: Vec<Frame>,
     pub view: View,
-    /// Every foot's and the body's path, decimated, px.
-    pub traces: [Vec<[f64; 2]>; 4],
+    /// Every foot's and (last) the body's path, decimated, px.
+    pub traces: [Vec<[f64; 2]>; LEGS + 1],
     pub robot: String,
 }
 
@@ -136,7 +136,7 @@ impl Frames {
             .collect();
         let pose = |r: usize| {
             let s = &run.samples[r];
-            let qs = [s.legs[0].q, s.legs[1].q, s.legs[2].q];
+            let qs: [_; LEGS] = std::array::from_fn(|i| s.legs[i].q);
             (
                 cfg.robot
                     .pose_turned(Vec3::new(s.body.x, s.body.y, s.body.z), s.heading, &qs),
@@ -167,7 +167,7 @@ impl Frames {
                 let (cx, cy) = corner(r, c);
                 grow(p.body.x + cx, p.body.y + cy);
             }
-            for i in 0..3 {
+            for i in 0..LEGS {
                 for v in [p.hips[i], p.knees[i], p.feet[i]] {
                     grow(v.x, v.y);
                 }
@@ -220,11 +220,11 @@ impl Frames {
                 })
                 .collect()
         };
-        let mut traces: [Vec<[f64; 2]>; 4] = Default::default();
-        for l in 0..3 {
+        let mut traces: [Vec<[f64; 2]>; LEGS + 1] = Default::default();
+        for l in 0..LEGS {
             traces[l] = trace(&|s| [s.legs[l].foot_world.x, s.legs[l].foot_world.y]);
         }
-        traces[3] = trace(&|s| [s.body.x, s.body.y]);
+        traces[LEGS] = trace(&|s| [s.body.x, s.body.y]);
         Self {
             fps,
             t0,
@@ -357,7 +357,7 @@ fn backdrop(s: &mut String, f: &Frames) {
     );
     // Traces.
     for (i, tr) in f.traces.iter().enumerate() {
-        let colour = if i < 3 { LEG_CSS[i] } else { "#000000" };
+        let colour = if i < LEGS { LEG_CSS[i] } else { "#000000" };
         let _ = write!(
             s,
             r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-opacity="0.35" stroke-width="2"/>"#,

@@ -8,7 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::PathBuf;
-use tripod_kinematics::Vec2;
+use tripod_kinematics::{LEGS, Vec2};
 use tripod_record::Run;
 
 /// Where one panel's plotting area lies in its picture (pixels) and the
@@ -121,8 +121,8 @@ pub(crate) const COMPONENT_COLOURS: [RGBColor; 6] = [
     RGBColor(214, 39, 40),
     RGBColor(0, 0, 0),
 ];
-/// Leg 1, 2, 3.
-pub(crate) const LEG_COLOURS: [RGBColor; 3] = [
+/// One colour per leg, leg 1 first.
+pub(crate) const LEG_COLOURS: [RGBColor; LEGS] = [
     RGBColor(27, 158, 119),
     RGBColor(217, 95, 2),
     RGBColor(117, 112, 179),
@@ -410,8 +410,8 @@ pub(crate) fn time_panel<DB: DrawingBackend>(
     })
 }
 
-/// Swing intervals of the three legs, s.
-pub(crate) fn shades(run: &Run) -> [Vec<(f64, f64)>; 3] {
+/// Swing intervals of the legs, s.
+pub(crate) fn shades(run: &Run) -> [Vec<(f64, f64)>; LEGS] {
     std::array::from_fn(|l| run.swing_intervals(l))
 }
 
@@ -503,8 +503,8 @@ pub(crate) fn bbox<'a>(
 /// The robot's outline at one sample: trunk corners and per leg hip, knee,
 /// foot, world frame (or body frame with `world = false`), m.
 pub(crate) struct Outline {
-    pub trunk: [(f64, f64); 3],
-    pub legs: [[(f64, f64); 3]; 3],
+    pub trunk: [(f64, f64); LEGS],
+    pub legs: [[(f64, f64); 3]; LEGS],
 }
 
 pub(crate) fn outline(run: &Run, cfg: &RobotConfig, row: usize, world: bool) -> Outline {
@@ -522,7 +522,7 @@ pub(crate) fn outline(run: &Run, cfg: &RobotConfig, row: usize, world: bool) -> 
     };
     let p = |v: Vec2| (bx + cs * v.x - sn * v.y, by + sn * v.x + cs * v.y);
     let corners = cfg.robot.trunk_corners();
-    let mut legs = [[(0.0, 0.0); 3]; 3];
+    let mut legs = [[(0.0, 0.0); 3]; LEGS];
     for (i, leg) in cfg.robot.legs().iter().enumerate() {
         let q = sample.legs[i].q;
         legs[i] = [p(leg.hip()), p(leg.knee(q)), p(leg.foot(q))];

@@ -8,7 +8,7 @@ use base64::Engine as _;
 use std::fmt::Write as _;
 use tripod_config::fmt::Nz;
 use tripod_config::fmt::markup as esc;
-use tripod_kinematics::{Branch, BranchChoice};
+use tripod_kinematics::{Branch, BranchChoice, LEGS};
 use tripod_record::{COMPONENTS, PAPER_RANGES, Run, TOTAL};
 use tripod_sim::Stats;
 
@@ -239,7 +239,7 @@ fn params(out: &mut String, page: &Page<'_>) {
         format!(
             "{} s (three stages of {} s)",
             g.cycle_time,
-            g.cycle_time / 3.0
+            g.cycle_time / LEGS as f64
         ),
     );
     kv(
@@ -298,10 +298,13 @@ fn params(out: &mut String, page: &Page<'_>) {
     out.push_str(
         r#"<table id="params-legs"><caption>Legs (angles in degrees; leg 1 first)</caption>"#,
     );
-    head(out, &["", "leg 1", "leg 2", "leg 3"]);
+    let names: Vec<String> = (1..=LEGS).map(|l| format!("leg {l}")).collect();
+    let mut cols = vec![""];
+    cols.extend(names.iter().map(String::as_str));
+    head(out, &cols);
     let per_leg = |out: &mut String, k: &str, f: &dyn Fn(usize) -> String| {
         let mut cells = vec![k.to_string()];
-        cells.extend((0..3).map(f));
+        cells.extend((0..LEGS).map(f));
         row(out, &cells);
     };
     per_leg(out, "mounting angle θ1", &|i| {
@@ -422,7 +425,7 @@ fn tables(out: &mut String, s: &Stats, cycles: usize) {
         out,
         &["leg", "peak foot force, N", "largest support-foot slide, m"],
     );
-    for l in 0..3 {
+    for l in 0..LEGS {
         let _ = write!(
             out,
             "<tr><td>{}</td><td>{:.4}</td><td>{:.3e}</td></tr>",
@@ -497,7 +500,7 @@ pub(crate) fn report(page: &Page<'_>) -> String {
         t1 = f.t0 + f.duration,
     );
     out.push_str(r#"<table class="now" id="now"><tr><th class="l">leg</th><th>phase</th><th>θ2, rad</th><th>θ3, rad</th><th>τ1, mN·m</th><th>τ2, mN·m</th></tr>"#);
-    for l in 1..=3 {
+    for l in 1..=LEGS {
         let _ = write!(
             out,
             r#"<tr id="now{l}"><td class="l">{l}</td><td></td><td></td><td></td><td></td><td></td></tr>"#

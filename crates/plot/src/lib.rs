@@ -50,6 +50,7 @@
 //! # Example
 //! ```
 //! use tripod_record::{Run, Sample, Settings};
+//! use tripod_kinematics::LEGS;
 //! use tripod_sim::{Controller, Tick, TickData};
 //! let cfg = tripod_config::paper_robot();
 //! let ctrl = Controller::new(&cfg.robot, &cfg.gait, &cfg.start, &cfg.dynamics, 1).unwrap();
@@ -57,7 +58,7 @@
 //! let samples: Vec<Sample> = (0..=60)
 //!     .map(|k| {
 //!         tripod_sim::tick(&ctrl, &mut data, k as f64 * 0.1, &mut tick).unwrap();
-//!         Sample::from_tick(&tick, [0.0; 3])
+//!         Sample::from_tick(&tick, [0.0; LEGS])
 //!     })
 //!     .collect();
 //! let settings = Settings {

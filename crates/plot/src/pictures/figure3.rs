@@ -5,12 +5,13 @@ use crate::draw::*;
 use crate::{Error, Made};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use tripod_kinematics::LEGS;
 use tripod_record::{COMPONENTS, Run, TOTAL};
 
 struct Figure3<'a> {
     run: &'a Run,
     made: &'a Made,
-    shade: [Vec<(f64, f64)>; 3],
+    shade: [Vec<(f64, f64)>; LEGS],
     marks: Vec<f64>,
     /// Which components (indices into COMPONENTS) to draw.
     parts: &'a [usize],
@@ -19,7 +20,8 @@ struct Figure3<'a> {
     unit: (&'a str, f64),
 }
 
-const PANEL_LETTERS: [&str; 6] = ["a", "b", "c", "d", "e", "f"];
+/// One letter per panel (legs x joints).
+const PANEL_LETTERS: [&str; 2 * LEGS] = ["a", "b", "c", "d", "e", "f"];
 
 impl Picture for Figure3<'_> {
     fn size(&self) -> (u32, u32) {
@@ -32,7 +34,7 @@ impl Picture for Figure3<'_> {
         let t = run.times();
         let span = (t[0], t[t.len() - 1]);
         let mut maps = Vec::new();
-        for (k, area) in main.split_evenly((3, 2)).iter().enumerate() {
+        for (k, area) in main.split_evenly((LEGS, 2)).iter().enumerate() {
             let (l, j) = (k / 2, k % 2);
             let mut lines = Vec::new();
             for &c in self.parts {

@@ -5,12 +5,13 @@ use crate::{Error, FONT_FAMILY as FONT, Made};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use tripod_kinematics::LEGS;
 use tripod_record::Run;
 
 struct GaitDiagram<'a> {
     run: &'a Run,
     made: &'a Made,
-    shade: [Vec<(f64, f64)>; 3],
+    shade: [Vec<(f64, f64)>; LEGS],
     marks: Vec<f64>,
 }
 
@@ -39,7 +40,7 @@ impl Picture for GaitDiagram<'_> {
             .margin_right(18)
             .x_label_area_size(40)
             .y_label_area_size(78)
-            .build_cartesian_2d(t0..t1, 0.0..3.35))?;
+            .build_cartesian_2d(t0..t1, 0.0..LEGS as f64 + 0.35))?;
         let xt = Ticks::new((t0, t1), 13, 1.0);
         e(chart
             .configure_mesh()
@@ -55,13 +56,17 @@ impl Picture for GaitDiagram<'_> {
             .x_label_formatter(&|v| xt.label(*v))
             .draw())?;
         for &m in &self.marks {
-            e(chart.draw_series(LineSeries::new([(m, 0.0), (m, 3.35)], GREY.stroke_width(1))))?;
+            e(chart.draw_series(LineSeries::new(
+                [(m, 0.0), (m, LEGS as f64 + 0.35)],
+                GREY.stroke_width(1),
+            )))?;
         }
         let label = TextStyle::from((FONT, 17).into_font())
             .pos(Pos::new(HPos::Right, VPos::Center))
             .color(&BLACK);
         for (l, (colour, shade)) in LEG_COLOURS.iter().zip(&self.shade).enumerate() {
-            let yc = 2.5 - l as f64;
+            // One bar per leg, leg 1 on top.
+            let yc = LEGS as f64 - 0.5 - l as f64;
             e(chart.draw_series(LineSeries::new(
                 [(t0, yc), (t1, yc)],
                 colour.stroke_width(2),
@@ -87,7 +92,7 @@ impl Picture for GaitDiagram<'_> {
             .color(&DARK);
         for w in edges.windows(2) {
             let k = run.index_at(0.5 * (w[0] + w[1]));
-            let (px, py) = chart.backend_coord(&(0.5 * (w[0] + w[1]), 3.17));
+            let (px, py) = chart.backend_coord(&(0.5 * (w[0] + w[1]), LEGS as f64 + 0.17));
             let text = format!(
                 "stage {}: leg {} swings",
                 run.samples[k].stage + 1,
@@ -107,7 +112,7 @@ impl Picture for GaitDiagram<'_> {
 
         let by = run.column(|s| s.body.y);
         let mut lines = vec![(decimate(&t, &by, 800, 1e3), BLACK.stroke_width(2))];
-        for l in 1..=3 {
+        for l in 1..=LEGS {
             let fy = run.column(|s| s.legs[l - 1].foot_world.y);
             let y0 = fy[0];
             let rel: Vec<f64> = fy.iter().map(|v| v - y0).collect();
@@ -130,15 +135,14 @@ impl Picture for GaitDiagram<'_> {
                 t: (t0, t1),
             },
         )?);
-        legend(
-            &leg,
-            &[
-                (Key::Line(BLACK, 3), "body (CG)".into()),
-                (Key::Line(LEG_COLOURS[0], 3), "leg 1 / foot 1".into()),
-                (Key::Line(LEG_COLOURS[1], 3), "leg 2 / foot 2".into()),
-                (Key::Line(LEG_COLOURS[2], 3), "leg 3 / foot 3".into()),
-            ],
-        )?;
+        let mut keys = vec![(Key::Line(BLACK, 3), "body (CG)".to_string())];
+        keys.extend((1..=LEGS).map(|l| {
+            (
+                Key::Line(LEG_COLOURS[l - 1], 3),
+                format!("leg {l} / foot {l}"),
+            )
+        }));
+        legend(&leg, &keys)?;
         Ok(maps)
     }
 }

@@ -4,12 +4,13 @@ use crate::draw::*;
 use crate::{Error, Made};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use tripod_kinematics::LEGS;
 use tripod_record::{LegSample, Run};
 
 struct Joints<'a> {
     run: &'a Run,
     made: &'a Made,
-    shade: [Vec<(f64, f64)>; 3],
+    shade: [Vec<(f64, f64)>; LEGS],
     marks: Vec<f64>,
 }
 
@@ -38,8 +39,8 @@ impl Picture for Joints<'_> {
         let t = run.times();
         let span = (t[0], t[t.len() - 1]);
         let mut maps = Vec::new();
-        for (k, area) in main.split_evenly((3, 3)).iter().enumerate() {
-            let (r, l) = (k / 3, k % 3);
+        for (k, area) in main.split_evenly((3, LEGS)).iter().enumerate() {
+            let (r, l) = (k / LEGS, k % LEGS);
             let (of, y_desc, what) = ROWS[r];
             let mut lines = Vec::new();
             for j in 0..2 {

@@ -4,6 +4,7 @@ use crate::draw::*;
 use crate::{Error, Made, RobotConfig};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use tripod_kinematics::LEGS;
 use tripod_record::{Run, Sample};
 
 struct Paths<'a> {
@@ -38,7 +39,7 @@ impl Picture for Paths<'_> {
                 .collect()
         };
         let body = xy(&|s| s.body.x, &|s| s.body.y);
-        let feet: Vec<Vec<(f64, f64)>> = (0..3)
+        let feet: Vec<Vec<(f64, f64)>> = (0..LEGS)
             .map(|l| xy(&|s| s.legs[l].foot_world.x, &|s| s.legs[l].foot_world.y))
             .collect();
         let all = body
@@ -79,7 +80,7 @@ impl Picture for Paths<'_> {
                     e(chart.draw_series(std::iter::once(Circle::new(tip, 3, DARK.filled()))))?;
                     next += cycle;
                 }
-                for l in 0..3 {
+                for l in 0..LEGS {
                     let landed = r == 0 || run.samples[r - 1].legs[l].swing;
                     if !s.legs[l].swing && landed {
                         footholds.push((l, (s.legs[l].foot_world.x, s.legs[l].foot_world.y)));
@@ -121,21 +122,18 @@ impl Picture for Paths<'_> {
         ))))?;
         legend(
             &leg,
-            &[
-                (Key::Line(BLACK, 3), "body (CG)".into()),
-                (Key::Line(LEG_COLOURS[0], 3), "foot 1".into()),
-                (Key::Line(LEG_COLOURS[1], 3), "foot 2".into()),
-                (Key::Line(LEG_COLOURS[2], 3), "foot 3".into()),
-                (Key::Dot(GREY), "start (dot) / end (cross)".into()),
-                (
-                    Key::Line(RGBColor(170, 170, 170), 2),
-                    "robot at the start".into(),
-                ),
-                (Key::Line(DARK, 2), "at the end".into()),
-            ]
-            .into_iter()
-            .chain(on_path.then(|| (Key::Line(GREY, 1), "rings: footholds".into())))
-            .collect::<Vec<_>>(),
+            &std::iter::once((Key::Line(BLACK, 3), "body (CG)".into()))
+                .chain((1..=LEGS).map(|l| (Key::Line(LEG_COLOURS[l - 1], 3), format!("foot {l}"))))
+                .chain([
+                    (Key::Dot(GREY), "start (dot) / end (cross)".into()),
+                    (
+                        Key::Line(RGBColor(170, 170, 170), 2),
+                        "robot at the start".into(),
+                    ),
+                    (Key::Line(DARK, 2), "at the end".into()),
+                ])
+                .chain(on_path.then(|| (Key::Line(GREY, 1), "rings: footholds".into())))
+                .collect::<Vec<_>>(),
         )?;
         Ok(Vec::new())
     }

@@ -7,13 +7,14 @@ use crate::{Error, Made};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use tripod_config::RobotConfig;
+use tripod_kinematics::LEGS;
 use tripod_record::{LegStability, Run};
 
 struct Stability<'a> {
     run: &'a Run,
     made: &'a Made,
-    holding: [f64; 3],
-    shade: [Vec<(f64, f64)>; 3],
+    holding: [f64; LEGS],
+    shade: [Vec<(f64, f64)>; LEGS],
     falls: Vec<(f64, f64)>,
     marks: Vec<f64>,
 }
@@ -95,8 +96,8 @@ impl Picture for Stability<'_> {
         let t = run.times();
         let span = (t[0], t[t.len() - 1]);
         let mut maps = Vec::new();
-        for (k, area) in main.split_evenly((3, 3)).iter().enumerate() {
-            let (r, l) = (k / 3, k % 3);
+        for (k, area) in main.split_evenly((3, LEGS)).iter().enumerate() {
+            let (r, l) = (k / LEGS, k % LEGS);
             let mut lines = Vec::new();
             let (caption, y_desc) = match r {
                 0 => {

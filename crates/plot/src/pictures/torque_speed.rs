@@ -8,6 +8,7 @@ use crate::{Error, Made};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use tripod_config::MotorSet;
+use tripod_kinematics::LEGS;
 use tripod_record::{COMPONENTS, Run, TOTAL};
 
 struct TorqueSpeed<'a> {
@@ -62,7 +63,7 @@ impl Picture for TorqueSpeed<'_> {
             44,
         )?;
         let stride = run.len().div_ceil(MAX_POINTS).max(1);
-        for (k, area) in main.split_evenly((3, 2)).iter().enumerate() {
+        for (k, area) in main.split_evenly((LEGS, 2)).iter().enumerate() {
             let (l, j) = (k / 2, k % 2);
             let named = &self.motors.joints[l][j];
             let m = named.motor;

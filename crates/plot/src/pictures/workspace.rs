@@ -4,7 +4,7 @@ use crate::draw::*;
 use crate::{Error, FONT_FAMILY as FONT, Made, RobotConfig};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use tripod_kinematics::Branch;
+use tripod_kinematics::{Branch, LEGS};
 use tripod_record::Run;
 
 struct WorkspacePic<'a> {
@@ -13,7 +13,7 @@ struct WorkspacePic<'a> {
     cfg: &'a RobotConfig,
     /// Per leg: the branch used, and the rectangles of cells reachable on it
     /// and on the other branch only, body frame, m.
-    regions: [(Branch, Rects, Rects); 3],
+    regions: [(Branch, Rects, Rects); LEGS],
 }
 
 /// Axis-aligned rectangles, corner pairs, m.
@@ -63,7 +63,7 @@ impl Picture for WorkspacePic<'_> {
         let o = outline(s, self.cfg, 0, false);
         let own = RGBColor(190, 225, 205);
         let other = RGBColor(225, 225, 225);
-        for (i, area) in main.split_evenly((1, 3)).iter().enumerate() {
+        for (i, area) in main.split_evenly((1, LEGS)).iter().enumerate() {
             let (branch, ref mine, ref theirs) = self.regions[i];
             let area = e(area.titled(
                 &format!(
@@ -165,8 +165,8 @@ pub(crate) fn workspace(
     grid: usize,
 ) -> Result<Rendered, Error> {
     let grid = grid.clamp(8, 600);
-    let mut regions = Vec::with_capacity(3);
-    for i in 0..3 {
+    let mut regions = Vec::with_capacity(LEGS);
+    for i in 0..LEGS {
         let q = run.samples[0].legs[i].q;
         let branch = Branch::of(q);
         let other = if branch == Branch::Positive {
@@ -187,7 +187,7 @@ pub(crate) fn workspace(
         });
         regions.push((branch, mine, theirs));
     }
-    let regions: [_; 3] = match regions.try_into() {
+    let regions: [_; LEGS] = match regions.try_into() {
         Ok(r) => r,
         Err(_) => {
             return Err(Error::Draw {

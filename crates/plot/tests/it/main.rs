@@ -173,7 +173,11 @@ fn the_animation_lasts_the_run_and_moves_every_part() {
         .descendants()
         .filter(|n| n.tag_name().name() == "animate")
         .collect();
-    assert!(anims.len() >= 3 * 6 + 2, "{} animate elements", anims.len());
+    assert!(
+        anims.len() >= tripod_kinematics::LEGS * 6 + 2,
+        "{} animate elements",
+        anims.len()
+    );
     let duration = r.run.duration();
     assert!((duration - 6.0).abs() < 1e-9);
     for a in &anims {
