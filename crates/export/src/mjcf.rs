@@ -18,7 +18,7 @@ use crate::{Error, check_positive};
 use std::fmt::Write as _;
 use tripod_config::RobotConfig;
 use tripod_config::fmt::markup;
-use tripod_geometry::Real;
+use tripod_geometry::{LEGS, Real};
 use tripod_sim::{Controller, Tick, TickData, tick};
 
 /// Mass of each foot's pivot body, kg: small against any link (the paper's
@@ -101,14 +101,14 @@ pub fn robot_mass(cfg: &RobotConfig) -> Real {
 pub struct MjcfOptions {
     /// Each foot's holding force, N (>= 0): the gain of its adhesion
     /// actuator (force at control 1).
-    pub holding_force: [Real; 3],
+    pub holding_force: [Real; LEGS],
     /// Each foot's sliding friction coefficient against the wall (finite,
     /// >= 0).
-    pub friction: [Real; 3],
+    pub friction: [Real; LEGS],
     /// Each foot's rolling-friction coefficient, m (finite, >= 0): its
     /// moment capacity about in-wall axes per newton of normal load,
     /// tripod's tilt arm `rho` (docs/stability.md section 3).
-    pub tilt_arm: [Real; 3],
+    pub tilt_arm: [Real; LEGS],
     /// Every joint motor's torque limit, N m (> 0).
     pub effort: Real,
     /// MuJoCo's time step, s (> 0).
@@ -126,9 +126,9 @@ impl MjcfOptions {
     /// slip limit) is written as 1.
     pub fn new(cfg: &RobotConfig) -> Self {
         let mut opts = Self {
-            holding_force: [default_holding_force(cfg); 3],
-            friction: [1.0; 3],
-            tilt_arm: [FOOT_RADIUS; 3],
+            holding_force: [default_holding_force(cfg); LEGS],
+            friction: [1.0; LEGS],
+            tilt_arm: [FOOT_RADIUS; LEGS],
             effort: crate::DEFAULT_EFFORT,
             timestep: 5e-4,
         };
@@ -393,7 +393,7 @@ pub fn mjcf(cfg: &RobotConfig, opts: &MjcfOptions) -> Result<String, Error> {
     }
     let _ = writeln!(out, "  </equality>");
     let _ = writeln!(out, "  <actuator>");
-    for n in 1..=3 {
+    for n in 1..=LEGS {
         for name in ["hip", "knee"] {
             let _ = writeln!(
                 out,

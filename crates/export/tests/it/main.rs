@@ -10,6 +10,7 @@ use tripod_export::{
     ControlsOptions, HEADING_COLUMNS, MjcfOptions, UrdfOptions, controls, controls_header,
     default_holding_force, mjcf, robot_mass, urdf,
 };
+use tripod_geometry::LEGS;
 use tripod_sim::{Controller, Tick, TickData, tick};
 
 fn paper() -> RobotConfig {
@@ -270,7 +271,7 @@ fn the_mjcf_carries_the_configs_masses_limits_gravity_and_start_pose() {
             0.0
         ]
     );
-    for i in 0..3 {
+    for i in 0..LEGS {
         assert_eq!(qpos[7 + 3 * i..9 + 3 * i], s.gait.legs[i].pose.q);
         assert_eq!(ctrl[2 * i..2 * i + 2], s.torques.legs[i].total);
         let on = s.gait.legs[i].phase == tripod_gait::Phase::Support;
@@ -305,7 +306,7 @@ fn the_controls_are_the_control_ticks_samples() {
         tick(&c, &mut data, k as f64 / 50.0, &mut s).unwrap();
         assert_eq!(row[col("t_s")], s.gait.t);
         assert_eq!(row[col("body_y_m")], s.gait.body.y);
-        for i in 0..3 {
+        for i in 0..LEGS {
             let n = i + 1;
             let l = &s.gait.legs[i];
             assert_eq!(row[col(&format!("leg{n}_q1_rad"))], l.pose.q[0]);
@@ -401,7 +402,7 @@ fn the_mjcf_foot_takes_its_holding_force_friction_and_tilt_arm_from_the_contact_
     let paper_cfg = paper();
     let text = mjcf(&paper_cfg, &MjcfOptions::new(&paper_cfg)).unwrap();
     let doc = Document::parse(&text).unwrap();
-    for n in 1..=3 {
+    for n in 1..=LEGS {
         let friction = nums(attr(&doc, "geom", &format!("leg{n}_foot"), "friction"));
         assert_eq!(friction, [1.0, 0.0, tripod_export::FOOT_RADIUS]);
     }
