@@ -142,7 +142,7 @@ pub struct GaitJson {
     /// One stage (a third of a cycle), s.
     pub stage_time_s: f64,
     /// The leg that swings in stages 1, 2, 3.
-    pub swing_order: [usize; 3],
+    pub swing_order: [usize; LEGS],
     /// The LSPB blend factor K.
     pub blend_k: f64,
     /// The unit direction of travel in the wall.
@@ -186,7 +186,7 @@ pub struct ProfilesJson {
     pub swing_path_acceleration_m_s2: f64,
     /// The joint profiles of the `paper` mode: `[stage][leg][joint]` peak
     /// speed (signed), rad/s.
-    pub joint_peak_speed_rad_s: [[[f64; 2]; 3]; 3],
+    pub joint_peak_speed_rad_s: [[[f64; 2]; LEGS]; LEGS],
 }
 
 /// The `[path]` in `tripod.check.v1` (only when the config has one).
@@ -288,7 +288,7 @@ pub fn describe<'a>(
             inertia_kg_m2: d.trunk.inertia,
         },
         links,
-        legs: (0..3)
+        legs: (0..LEGS)
             .map(|i| LegJson {
                 leg: i + 1,
                 mount_deg: r.legs()[i].params().mount.to_degrees(),
@@ -330,7 +330,7 @@ pub fn describe<'a>(
                 _ => "schedule",
             },
             footholds: plan.footholds.name(),
-            least_foothold_margin_m: (0..3)
+            least_foothold_margin_m: (0..LEGS)
                 .flat_map(|i| gait.foothold_margins(i).iter().copied())
                 .reduce(f64::min),
         }),
@@ -443,7 +443,7 @@ fn render_check(c: &CheckJson<'_>) -> String {
         out,
         "  paper-mode joint profiles, peak speed (rad/s) per stage [joint 1, joint 2]:"
     );
-    for i in 0..3 {
+    for i in 0..LEGS {
         let v = |k: usize| {
             format!(
                 "[{:+.5}, {:+.5}]",

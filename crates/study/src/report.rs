@@ -130,7 +130,7 @@ pub struct ReportJson<'a> {
     pub joints: Vec<ReportJointJson>,
     /// Largest |foot force| per leg, N (JSON key `peak_foot_force_N`).
     #[serde(rename = "peak_foot_force_N")]
-    pub peak_foot_force_n: [f64; 3],
+    pub peak_foot_force_n: [f64; LEGS],
     /// The paper's ranges beside this run's, per joint (JSON key `paper_ranges_Nm`).
     #[serde(rename = "paper_ranges_Nm")]
     pub paper_ranges_nm: Vec<RangeJson>,

@@ -79,12 +79,13 @@ pub(crate) fn load(path: Option<PathBuf>) -> Result<RobotConfig, AppError> {
 
 /// A leg number from the command line (1-based) as an index.
 pub(crate) fn leg_index(leg: usize) -> Result<usize, AppError> {
-    if (1..=3).contains(&leg) {
+    if (1..=LEGS).contains(&leg) {
         Ok(leg - 1)
     } else {
+        let allowed: Vec<String> = (1..=LEGS).map(|l| l.to_string()).collect();
         Err(AppError::Study(tripod_study::Error::Argument {
             arg: "--leg",
-            message: format!("leg {leg} does not exist (allowed: 1, 2, 3)"),
+            message: format!("leg {leg} does not exist (allowed: {})", allowed.join(", ")),
         }))
     }
 }

@@ -4,6 +4,7 @@
 use super::common::{RunArgs, load};
 use crate::{AppError, DEFAULT_EFFORT, DEFAULT_VELOCITY, output};
 use std::path::PathBuf;
+use tripod_geometry::LEGS;
 
 /// The formats `tripod export` writes.
 #[derive(Debug, clap::Subcommand)]
@@ -88,7 +89,7 @@ pub(crate) fn run(what: Export) -> Result<String, AppError> {
             let mut opts = tripod_export::MjcfOptions::new(&cfg);
             opts.effort = effort;
             if let Some(f) = holding_force {
-                opts.holding_force = [f; 3];
+                opts.holding_force = [f; LEGS];
             }
             (tripod_export::mjcf(&cfg, &opts), out, cfg.source)
         }

@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use tripod_config::RobotConfig;
 use tripod_config::fmt::Nz;
+use tripod_geometry::LEGS;
 
 /// The arguments of `tripod fk`.
 #[derive(Debug, clap::Args)]
@@ -121,7 +122,7 @@ fn start(cfg: &RobotConfig) -> Result<FkJson<'_>, AppError> {
         source: &cfg.source,
         frame: "world",
         cg_m: Some([pose.body.x, pose.body.y, pose.body.z]),
-        legs: (0..3)
+        legs: (0..LEGS)
             .map(|i| FkLegJson {
                 leg: i + 1,
                 branch: Some(b[i].name()),

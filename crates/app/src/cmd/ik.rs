@@ -7,6 +7,7 @@ use crate::output::json;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
+use tripod_geometry::LEGS;
 use tripod_kinematics::{BranchChoice, Robot, Vec2};
 
 /// The arguments of `tripod ik`.
@@ -183,7 +184,7 @@ pub(crate) fn run(args: IkArgs) -> Result<String, AppError> {
                 cfg.start.branches[i],
             )]
         }
-        _ => (0..3)
+        _ => (0..LEGS)
             .map(|i| {
                 let rel = cfg.start.feet[i] - cfg.start.body.xy();
                 ik_leg(&cfg.robot, i, rel, cfg.start.branches[i])
