@@ -4,6 +4,7 @@
 //! - `tripod_sim::run` into a preallocated buffer (the bare loop);
 //! - `Study::run` with the statistics as its observer (what `tripod
 //!   report` and the checks run);
+//!
 //! and the cups config's cycle with the contact analysis at every sample,
 //! by hand (tick, `contact_problem`, a warm `contact_solve` and safety
 //! factor) and through `Study::run` with `Contacts::Stop`.
