@@ -5,32 +5,24 @@ use super::*;
 #[test]
 fn ik_fk_and_check_print_what_they_should() {
     let dir = tempdir("kin");
-    let o = tripod(&dir, &["ik"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let s = stdout(&o);
+    let s = stdout(&ok(&dir, &["ik"]));
     assert!(s.matches("positive").count() >= 3, "{s}");
-    assert!(s.contains("leg 3") && s.contains("auto picks"), "{s}");
-    let o = tripod(&dir, &["ik", "--leg", "1", "--foot=0.2,0.0"]);
-    assert!(o.status.success());
-    assert!(
-        stdout(&o).contains("no solution") && stdout(&o).contains("out of reach"),
-        "{}",
-        stdout(&o)
+    has(&s, "leg 3");
+    has(&s, "auto picks");
+    let s = stdout(&ok(&dir, &["ik", "--leg", "1", "--foot=0.2,0.0"]));
+    has(&s, "no solution");
+    has(&s, "out of reach");
+    has(
+        &stdout(&ok(&dir, &["fk", "--leg", "2", "--joints=0,0"])),
+        "foot (body frame)",
     );
-    let o = tripod(&dir, &["fk", "--leg", "2", "--joints=0,0"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("foot (body frame)"));
-    let o = tripod(&dir, &["check"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("all feasible"));
+    has(&stdout(&ok(&dir, &["check"])), "all feasible");
 }
 
 #[test]
 fn check_reports_each_lspb_profiles_blend_time_and_peak_speed() {
     let dir = tempdir("profiles");
-    let o = tripod(&dir, &["check", "--format", "json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = json(&ok(&dir, &["check", "--format", "json"]));
     let p = &v["profiles"];
     let (tf, tb) = (
         p["duration_s"].as_f64().unwrap(),
@@ -48,10 +40,9 @@ fn check_reports_each_lspb_profiles_blend_time_and_peak_speed() {
     // Leg 1 swings in stage 1: its knee moves most then.
     let j = &p["joint_peak_speed_rad_s"];
     assert!(j[0][0][1].as_f64().unwrap().abs() > j[1][0][1].as_f64().unwrap().abs());
-    let text = stdout(&tripod(&dir, &["check"]));
-    assert!(
-        text.contains("blend time tb = 0.7818 s (0.3909 tf)"),
-        "{text}"
+    has(
+        &stdout(&ok(&dir, &["check"])),
+        "blend time tb = 0.7818 s (0.3909 tf)",
     );
 }
 
@@ -59,9 +50,7 @@ fn check_reports_each_lspb_profiles_blend_time_and_peak_speed() {
 fn check_and_ik_json_match_the_config_and_the_kinematics() {
     let dir = tempdir("json-kin");
     let cfg = tripod_config::paper_robot();
-    let o = tripod(&dir, &["check", "--format", "json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let c = json(&o);
+    let c = json(&ok(&dir, &["check", "--format", "json"]));
     assert_eq!(c["schema"], "tripod.check.v1");
     assert_eq!(c["robot"], cfg.name.as_str());
     assert_eq!(num(&c["trunk"]["side_m"]), 0.12);
@@ -89,9 +78,7 @@ fn check_and_ik_json_match_the_config_and_the_kinematics() {
     assert_eq!(num(&c["gait_check"]["rate_hz"]), 1000.0);
     assert_eq!(c["gait_check"]["feasible"], true);
 
-    let o = tripod(&dir, &["ik", "--format", "json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let k = json(&o);
+    let k = json(&ok(&dir, &["ik", "--format", "json"]));
     assert_eq!(k["schema"], "tripod.ik.v1");
     assert_eq!(k["legs"].as_array().unwrap().len(), 3);
     for i in 0..3 {
@@ -131,12 +118,10 @@ fn check_and_ik_json_match_the_config_and_the_kinematics() {
             .unwrap();
         assert_eq!(selected["feasible"], true);
     }
-    let o = tripod(
+    let k = json(&ok(
         &dir,
         &["ik", "--leg", "1", "--foot=0.2,0.0", "--format", "json"],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let k = json(&o);
+    ));
     let leg = &k["legs"][0];
     assert!(
         leg["error"].as_str().unwrap().contains("out of reach"),

@@ -5,9 +5,7 @@ use super::*;
 #[test]
 fn export_urdf_to_stdout_or_a_file_and_a_failed_export_keeps_the_old_file() {
     let dir = tempdir("urdf");
-    let o = tripod(&dir, &["export", "urdf"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
+    let text = stdout(&ok(&dir, &["export", "urdf"]));
     assert!(
         text.starts_with("<?xml") && text.contains("<robot name=\"hazra_hui_section_5\">"),
         "{text}"
@@ -20,59 +18,26 @@ fn export_urdf_to_stdout_or_a_file_and_a_failed_export_keeps_the_old_file() {
         )
         .unwrap()
     );
-    let o = tripod(&dir, &["export", "urdf", "-o", "robot/tripod.urdf"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        std::fs::read_to_string(dir.join("robot/tripod.urdf")).unwrap(),
-        text
-    );
+    ok(&dir, &["export", "urdf", "-o", "robot/tripod.urdf"]);
+    assert_eq!(read(dir.join("robot/tripod.urdf")), text);
     let o = tripod(
         &dir,
         &["export", "urdf", "--effort", "2.5", "--velocity", "3"],
     );
-    assert!(
-        stdout(&o).contains("effort=\"2.5\" velocity=\"3\""),
-        "{}",
-        stdout(&o)
-    );
+    has(&stdout(&o), "effort=\"2.5\" velocity=\"3\"");
 
-    let text2 = std::fs::read_to_string(paper_config())
-        .unwrap()
-        .replace("mass = 0.012", "mass = -1");
-    std::fs::write(dir.join("bad.toml"), text2).unwrap();
-    for (args, code) in [
-        (
-            &["export", "urdf", "bad.toml", "-o", "robot/tripod.urdf"][..],
-            3,
-        ),
-        (
-            &["export", "urdf", "--effort", "0", "-o", "robot/tripod.urdf"][..],
-            2,
-        ),
-        (
-            &[
-                "export",
-                "urdf",
-                "--velocity=nan",
-                "-o",
-                "robot/tripod.urdf",
-            ][..],
-            2,
-        ),
-        (&["export", "urdf", "-o", "robot/tripod.urdf/x"][..], 5),
+    paper_with(&dir, "bad.toml", "mass = 0.012", "mass = -1");
+    let out = "robot/tripod.urdf";
+    // Each error names what it refused.
+    for (flags, code, what) in [
+        ("bad.toml -o robot/tripod.urdf", 3, "bad.toml"),
+        ("--effort 0 -o robot/tripod.urdf", 2, "--effort"),
+        ("--velocity=nan -o robot/tripod.urdf", 2, "--velocity"),
+        ("-o robot/tripod.urdf/x", 5, "robot/tripod.urdf/x"),
     ] {
-        let o = tripod(&dir, args);
-        assert_eq!(o.status.code(), Some(code), "{args:?}: {}", stderr(&o));
-        assert_eq!(stderr(&o).trim_end().lines().count(), 1, "{}", stderr(&o));
-        assert_eq!(
-            std::fs::read_to_string(dir.join("robot/tripod.urdf")).unwrap(),
-            text,
-            "{args:?}"
-        );
+        fails(&dir, code, &argv(&["export", "urdf"], flags), what);
+        assert_eq!(read(dir.join(out)), text, "{flags}");
     }
-    let left: Vec<_> = std::fs::read_dir(dir.join("robot"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    let left = names(&dir.join("robot"));
     assert_eq!(left.len(), 1, "no temporary files: {left:?}");
 }

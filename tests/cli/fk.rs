@@ -16,41 +16,30 @@ fn negative_lists_work_in_the_space_form_and_the_usage_shows_it() {
             vec!["ik", "--leg", "3", "--foot=-0.01,-0.11"],
         ),
     ] {
-        let a = tripod(&dir, &space);
-        assert!(a.status.success(), "{space:?}: {}", stderr(&a));
+        let a = ok(&dir, &space);
         let b = tripod(&dir, &equals);
         assert_eq!(stdout(&a), stdout(&b), "{space:?}");
     }
     let o = tripod(&dir, &["fk", "--leg", "1", "--joints", "-30,-60"]);
-    assert!(
-        stdout(&o).contains("theta2 =  -30.0000 deg, theta3 =  -60.0000 deg"),
-        "{}",
-        stdout(&o)
+    has(
+        &stdout(&o),
+        "theta2 =  -30.0000 deg, theta3 =  -60.0000 deg",
     );
     // The usage names the form that works, with a negative example.
-    let h = stdout(&tripod(&dir, &["fk", "--help"]));
-    assert!(
-        h.contains("--joints <THETA2,THETA3>") && h.contains("--joints 30,-60"),
-        "{h}"
-    );
-    let h = stdout(&tripod(&dir, &["ik", "--help"]));
-    assert!(
-        h.contains("--foot <X,Y>") && h.contains("--foot 0.09,-0.05"),
-        "{h}"
-    );
+    for (cmd, form, example) in [
+        ("fk", "--joints <THETA2,THETA3>", "--joints 30,-60"),
+        ("ik", "--foot <X,Y>", "--foot 0.09,-0.05"),
+    ] {
+        let h = stdout(&tripod(&dir, &[cmd, "--help"]));
+        has(&h, form);
+        has(&h, example);
+    }
     // What the example in the help says works.
-    let o = tripod(&dir, &["ik", "--leg", "1", "--foot", "0.09,-0.05"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    ok(&dir, &["ik", "--leg", "1", "--foot", "0.09,-0.05"]);
     // A flag after the list is still a flag; a wrong count is an argument error.
-    let o = tripod(&dir, &["fk", "--joints", "-30,-60", "--leg", "2"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let o = tripod(&dir, &["fk", "--leg", "1", "--joints", "-30"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("--joints: [-30.0] is not two finite numbers"),
-        "{}",
-        stderr(&o)
-    );
+    ok(&dir, &["fk", "--joints", "-30,-60", "--leg", "2"]);
+    let o = exits(&dir, 2, &["fk", "--leg", "1", "--joints", "-30"]);
+    has(&stderr(&o), "--joints: [-30.0] is not two finite numbers");
 }
 
 #[test]
@@ -128,29 +117,27 @@ fn fk_json_matches_the_text_and_inverts_ik() {
 #[test]
 fn no_negative_zero_or_round_trip_noise_in_fk_and_ik() {
     let dir = tempdir("negzero");
-    let o = tripod(&dir, &["fk", "--leg", "3", "--joints", "0,0"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("x = 0.000000 m"), "{}", stdout(&o));
-    assert!(!stdout(&o).contains("-0.000000"), "{}", stdout(&o));
+    let out = stdout(&ok(&dir, &["fk", "--leg", "3", "--joints", "0,0"]));
+    has(&out, "x = 0.000000 m");
+    assert!(!out.contains("-0.000000"), "{out}");
     for cmd in ["fk", "ik"] {
-        let o = tripod(&dir, &[cmd, "--format", "json"]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        let out = stdout(&o);
+        let out = stdout(&ok(&dir, &[cmd, "--format", "json"]));
         assert!(
             !out.contains("-0.0,") && !out.contains("-0.0\n"),
             "{cmd}: {out}"
         );
     }
-    let o = tripod(&dir, &["ik", "--format", "json"]);
-    assert!(
-        stdout(&o).contains("\"mount_deg\": 30.0,"),
-        "{}",
-        stdout(&o)
+    has(
+        &stdout(&tripod(&dir, &["ik", "--format", "json"])),
+        "\"mount_deg\": 30.0,",
     );
-    let o = tripod(
+    let o = exits(
         &dir,
+        2,
         &["ik", "--leg", "1", "--foot=1e300,1e300", "--format", "json"],
     );
-    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
-    assert!(stderr(&o).contains("--foot: 1e300 m is out of range (allowed: -1000 to 1000 m)"));
+    has(
+        &stderr(&o),
+        "--foot: 1e300 m is out of range (allowed: -1000 to 1000 m)",
+    );
 }

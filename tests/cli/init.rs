@@ -6,11 +6,9 @@ use super::*;
 #[test]
 fn init_writes_the_commented_config_and_refuses_to_overwrite() {
     let dir = tempdir("init");
-    let o = tripod(&dir, &["init"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("wrote tripod.toml"), "{}", stdout(&o));
-    let written = std::fs::read_to_string(dir.join("tripod.toml")).unwrap();
-    assert_eq!(written, std::fs::read_to_string(paper_config()).unwrap());
+    has(&stdout(&ok(&dir, &["init"])), "wrote tripod.toml");
+    let written = read(dir.join("tripod.toml"));
+    assert_eq!(written, read(paper_config()));
     assert!(
         written
             .lines()
@@ -27,32 +25,18 @@ fn init_writes_the_commented_config_and_refuses_to_overwrite() {
     assert_eq!(a, b);
     // An existing file is kept, exit 5, whatever it holds.
     std::fs::write(dir.join("mine.toml"), "my own").unwrap();
-    let o = tripod(&dir, &["init", "mine.toml"]);
-    assert_eq!(o.status.code(), Some(5), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("mine.toml: cannot write: exists (use --force to replace it)"),
-        "{}",
-        stderr(&o)
+    let o = exits(&dir, 5, &["init", "mine.toml"]);
+    has(
+        &stderr(&o),
+        "mine.toml: cannot write: exists (use --force to replace it)",
     );
-    assert_eq!(
-        std::fs::read_to_string(dir.join("mine.toml")).unwrap(),
-        "my own"
-    );
-    let o = tripod(&dir, &["init", "mine.toml", "--force"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        std::fs::read_to_string(dir.join("mine.toml")).unwrap(),
-        written
-    );
+    assert_eq!(read(dir.join("mine.toml")), "my own");
+    ok(&dir, &["init", "mine.toml", "--force"]);
+    assert_eq!(read(dir.join("mine.toml")), written);
     // `-` is stdout; a new folder is created.
     let o = tripod(&dir, &["init", "-"]);
     assert_eq!(stdout(&o), written);
-    let o = tripod(&dir, &["init", "sub/dir/robot.toml"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let left: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with('.'))
-        .collect();
+    ok(&dir, &["init", "sub/dir/robot.toml"]);
+    let left = hidden(&dir);
     assert!(left.is_empty(), "{left:?}");
 }

@@ -3,19 +3,25 @@
 
 use super::*;
 
-fn servo(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../configs/servos/{name}.toml"))
-}
-
 fn servo_text(name: &str) -> String {
-    std::fs::read_to_string(servo(name)).unwrap()
+    read(servo(name))
 }
 
-/// Writes `text` to `dir/name` and returns the path as a string.
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
+/// `tripod check` passes the config `with(t)` at the cycle time `t` and
+/// fails it (exit 4) at 1 % faster; returns what the failure said.
+#[track_caller]
+fn holds_at_and_fails_one_percent_faster(
+    dir: &Path,
+    t: f64,
+    with: impl Fn(f64) -> String,
+) -> String {
+    let p = write(dir, "found.toml", &with(t));
+    let o = tripod(dir, &["check", &p]);
+    assert!(o.status.success(), "{t} s: {}", stderr(&o));
+    let p = write(dir, "faster.toml", &with(0.99 * t));
+    let o = tripod(dir, &["check", &p]);
+    assert_eq!(o.status.code(), Some(4), "{} s: {}", 0.99 * t, stdout(&o));
+    stderr(&o)
 }
 
 #[test]
@@ -26,9 +32,7 @@ fn both_servo_configs_load_and_pass_with_margins_per_joint() {
         ("mg90s", "TowerPro MG90S @ 6.0 V"),
     ] {
         let path = servo(name);
-        let o = tripod(&dir, &["check", path.to_str().unwrap(), "--format", "json"]);
-        assert!(o.status.success(), "{name}: {}", stderr(&o));
-        let v = json(&o);
+        let v = json(&ok(&dir, &["check", &path, "--format", "json"]));
         let m = &v["motors"];
         assert_eq!(m["joints"].as_array().unwrap().len(), 6, "{m}");
         assert_eq!(m["joints"][0]["motor"], hip);
@@ -43,19 +47,16 @@ fn both_servo_configs_load_and_pass_with_margins_per_joint() {
             assert!(margin > 0.0 && margin < 1.0, "{j}");
             assert!(j["peak_torque_n_m"].as_f64().unwrap() < stall, "{j}");
         }
-        let o = tripod(&dir, &["check", path.to_str().unwrap()]);
-        let s = stdout(&o);
-        assert!(
-            s.contains("motors (one cycle at 1000 Hz") && s.contains("limiting joint: leg"),
-            "{s}"
+        let s = stdout(&tripod(&dir, &["check", &path]));
+        has(&s, "motors (one cycle at 1000 Hz");
+        has(&s, "limiting joint: leg");
+        has(
+            &stdout(&ok(&dir, &["report", &path])),
+            "limiting joint: leg",
         );
-        let o = tripod(&dir, &["report", path.to_str().unwrap()]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        assert!(stdout(&o).contains("limiting joint: leg"), "{}", stdout(&o));
     }
     // Without [motors] the check's JSON has no motors object, as before.
-    let o = tripod(&dir, &["check", "--format", "json"]);
-    assert!(o.status.success());
+    let o = ok(&dir, &["check", "--format", "json"]);
     assert!(json(&o).get("motors").is_none());
 }
 
@@ -104,9 +105,7 @@ fn a_bad_motor_value_or_key_is_exit_3_naming_the_key() {
     for (i, (from, to, key, allowed)) in cases.iter().enumerate() {
         assert!(text.contains(from), "{from}");
         let p = write(&dir, &format!("bad{i}.toml"), &text.replacen(from, to, 1));
-        let o = tripod(&dir, &["check", &p]);
-        assert_eq!(o.status.code(), Some(3), "{to}: {}", stderr(&o));
-        let e = stderr(&o);
+        let e = stderr(&exits(&dir, 3, &["check", &p]));
         assert!(e.contains(key) && e.contains(allowed), "{to}: {e}");
         assert!(e.contains(&format!("bad{i}.toml:")), "{e}");
     }
@@ -115,13 +114,9 @@ fn a_bad_motor_value_or_key_is_exit_3_naming_the_key() {
         "{text}\n[[motors.override]]\nleg = 4\njoint = \"hip\"\nstall_torque = 0.1\nno_load_speed = 5.0\nrated_torque = 0.05\n"
     );
     let p = write(&dir, "leg4.toml", &over);
-    let o = tripod(&dir, &["check", &p]);
-    assert_eq!(o.status.code(), Some(3));
-    assert!(
-        stderr(&o).contains("motors.override[1].leg") && stderr(&o).contains("1 to 3"),
-        "{}",
-        stderr(&o)
-    );
+    let e = stderr(&exits(&dir, 3, &["check", &p]));
+    has(&e, "motors.override[1].leg");
+    has(&e, "1 to 3");
 }
 
 #[test]
@@ -133,21 +128,14 @@ fn a_weak_override_fails_the_check_with_exit_4_naming_leg_joint_and_time() {
         servo_text("sg90")
     );
     let p = write(&dir, "weak.toml", &text);
-    let o = tripod(&dir, &["check", &p]);
-    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
-    let e = stderr(&o);
+    let e = stderr(&exits(&dir, 4, &["check", &p]));
     assert_eq!(e.lines().count(), 1, "{e}");
-    assert!(
-        e.contains("leg 2, joint 2 (knee) at t = ") && e.contains("N m"),
-        "{e}"
-    );
+    has(&e, "leg 2, joint 2 (knee) at t = ");
+    has(&e, "N m");
     // The report still prints the margins, and the violation.
-    let o = tripod(&dir, &["report", &p]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        stdout(&o).contains("a motor cannot follow: leg 2, joint 2"),
-        "{}",
-        stdout(&o)
+    has(
+        &stdout(&ok(&dir, &["report", &p])),
+        "a motor cannot follow: leg 2, joint 2",
     );
 }
 
@@ -155,12 +143,7 @@ fn a_weak_override_fails_the_check_with_exit_4_naming_leg_joint_and_time() {
 fn the_fastest_cycle_passes_the_check_and_one_percent_faster_fails_it() {
     let dir = tempdir("motors-fastest");
     let path = servo("sg90");
-    let o = tripod(
-        &dir,
-        &["fastest", path.to_str().unwrap(), "--format", "json"],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v = json(&o);
+    let v = json(&ok(&dir, &["fastest", &path, "--format", "json"]));
     let t = v["cycle_time_s"].as_f64().unwrap();
     assert!(t > 0.05 && t < 6.0, "{t}");
     assert!(v["config_cycle_feasible"].as_bool().unwrap());
@@ -168,25 +151,17 @@ fn the_fastest_cycle_passes_the_check_and_one_percent_faster_fails_it() {
     assert!((speed - 0.03 / t).abs() < 1e-12, "{speed}");
     let text = servo_text("sg90");
     let with = |t: f64| text.replacen("cycle_time = 6.0", &format!("cycle_time = {t:?}"), 1);
-    let p = write(&dir, "found.toml", &with(t));
-    let o = tripod(&dir, &["check", &p]);
-    assert!(o.status.success(), "{t} s: {}", stderr(&o));
-    let p = write(&dir, "faster.toml", &with(0.99 * t));
-    let o = tripod(&dir, &["check", &p]);
-    assert_eq!(o.status.code(), Some(4), "{} s: {}", 0.99 * t, stdout(&o));
-    let line = v["faster_violation"].as_str().unwrap();
-    assert!(stderr(&o).contains(line), "{line} / {}", stderr(&o));
+    let e = holds_at_and_fails_one_percent_faster(&dir, t, with);
+    has(&e, v["faster_violation"].as_str().unwrap());
     // The text names the limiting joint and the failure.
-    let o = tripod(&dir, &["fastest", path.to_str().unwrap()]);
-    let s = stdout(&o);
-    assert!(
-        s.contains("limiting: leg ") && s.contains("1 % faster"),
-        "{s}"
-    );
+    let s = stdout(&tripod(&dir, &["fastest", &path]));
+    has(&s, "limiting: leg ");
+    has(&s, "1 % faster");
     // No motors: exit 2 with a clear message.
-    let o = tripod(&dir, &["fastest"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("no [motors] section"), "{}", stderr(&o));
+    has(
+        &stderr(&exits(&dir, 2, &["fastest"])),
+        "no [motors] section",
+    );
 }
 
 /// `tripod fastest` on a curved path (issue 13: "for the straight gait and
@@ -198,10 +173,7 @@ fn the_fastest_cycle_on_an_arc_passes_the_check_and_one_percent_faster_fails_it(
     let dir = tempdir("motors-fastest-arc");
     let servo = servo_text("sg90");
     let motors = &servo[servo.find("[motors]").expect("[motors] in sg90.toml")..];
-    let arc = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-arc90.toml"),
-    )
-    .unwrap();
+    let arc = read(config("hazra-hui-arc90.toml"));
     assert!(arc.contains("cycle_time = 6.0"));
     let with = |t: f64| {
         format!(
@@ -210,16 +182,11 @@ fn the_fastest_cycle_on_an_arc_passes_the_check_and_one_percent_faster_fails_it(
         )
     };
     let p = write(&dir, "arc.toml", &with(6.0));
-    let o = tripod(&dir, &["fastest", &p, "--format", "json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let t = json(&o)["cycle_time_s"].as_f64().unwrap();
+    let t = json(&ok(&dir, &["fastest", &p, "--format", "json"]))["cycle_time_s"]
+        .as_f64()
+        .unwrap();
     assert!(t > 0.05 && t < 6.0, "{t}");
-    let p = write(&dir, "found.toml", &with(t));
-    let o = tripod(&dir, &["check", &p]);
-    assert!(o.status.success(), "{t} s: {}", stderr(&o));
-    let p = write(&dir, "faster.toml", &with(0.99 * t));
-    let o = tripod(&dir, &["check", &p]);
-    assert_eq!(o.status.code(), Some(4), "{} s: {}", 0.99 * t, stdout(&o));
+    holds_at_and_fails_one_percent_faster(&dir, t, with);
 }
 
 /// The torque-speed plot: in the pictures and report.html of a run with
@@ -228,32 +195,22 @@ fn the_fastest_cycle_on_an_arc_passes_the_check_and_one_percent_faster_fails_it(
 #[test]
 fn torque_speed_plot_only_with_motors() {
     let dir = tempdir("motors-torque-speed");
-    let sg90 = servo("sg90");
-    let o = tripod(
+    ok(
         &dir,
-        &[
-            "simulate",
-            sg90.to_str().unwrap(),
-            "--rate",
-            "100",
-            "-o",
-            "run",
-        ],
+        &["simulate", &servo("sg90"), "--rate", "100", "-o", "run"],
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let png = std::fs::read(dir.join("run/torque-speed.png")).unwrap();
     assert!(png.starts_with(b"\x89PNG"));
-    let svg = std::fs::read_to_string(dir.join("run/torque-speed.svg")).unwrap();
+    let svg = read(dir.join("run/torque-speed.svg"));
     assert!(
         svg.contains("TowerPro SG90 @ 4.8 V"),
         "the panels name the motor"
     );
-    let html = std::fs::read_to_string(dir.join("run/report.html")).unwrap();
+    let html = read(dir.join("run/report.html"));
     assert!(html.contains(r#"id="torque-speed""#), "report.html");
-    let o = tripod(&dir, &["simulate", "--rate", "100", "-o", "run"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    ok(&dir, &["simulate", "--rate", "100", "-o", "run"]);
     assert!(!dir.join("run/torque-speed.png").exists());
     assert!(!dir.join("run/torque-speed.svg").exists());
-    let html = std::fs::read_to_string(dir.join("run/report.html")).unwrap();
+    let html = read(dir.join("run/report.html"));
     assert!(!html.contains(r#"id="torque-speed""#), "report.html");
 }

@@ -4,20 +4,21 @@
 
 use super::*;
 
-fn servo(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(format!("../../configs/servos/{name}.toml"))
-        .to_string_lossy()
-        .into_owned()
+/// `tripod optimize --quiet` with `head` (a config, or none) and then
+/// `flags`, which must exit with `code`.
+#[track_caller]
+fn optimize(dir: &Path, code: i32, head: &[&str], flags: &str) -> Output {
+    let head = [&["optimize", "--quiet"][..], head].concat();
+    exits(dir, code, &argv(&head, flags))
 }
 
-fn optimize(dir: &Path, args: &[&str]) -> Output {
-    let mut a = vec!["optimize", "--quiet"];
-    a.extend_from_slice(args);
-    tripod(dir, &a)
+/// `tripod optimize`'s JSON answer for a search that must succeed.
+#[track_caller]
+fn optimum(dir: &Path, head: &[&str], flags: &str) -> serde_json::Value {
+    json(&optimize(dir, 0, head, &format!("{flags} --format json")))
 }
 
-fn read(p: &Path) -> Vec<u8> {
+fn read_bytes(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
@@ -25,47 +26,33 @@ fn read(p: &Path) -> Vec<u8> {
 fn the_same_seed_gives_byte_identical_output_which_passes_check_and_simulates() {
     let dir = tempdir("optimize-seed");
     let sg90 = servo("sg90");
-    let args = |out: &'static str| {
-        vec![
-            sg90.clone(),
-            "--objective".into(),
-            "peak-torque=1,rms-torque=0.5".into(),
-            "--vary".into(),
-            "gait.stroke=0.015..0.04".into(),
-            "--vary".into(),
-            "legs[3].foot[1]=-0.01..0.03".into(),
-            "--vary".into(),
-            "legs[1].branch=positive,negative".into(),
-            "--seed".into(),
-            "7".into(),
-            "--evaluations".into(),
-            "30".into(),
-            "-o".into(),
-            out.into(),
-        ]
-    };
-    let run = |out: &'static str| {
-        let a = args(out);
-        let a: Vec<&str> = a.iter().map(String::as_str).collect();
-        let o = optimize(&dir, &a);
-        assert!(o.status.success(), "{}", stderr(&o));
-        o
+    let run = |out: &str| {
+        optimize(
+            &dir,
+            0,
+            &[&sg90],
+            &format!(
+                "--objective peak-torque=1,rms-torque=0.5 --vary gait.stroke=0.015..0.04 \
+                 --vary legs[3].foot[1]=-0.01..0.03 --vary legs[1].branch=positive,negative \
+                 --seed 7 --evaluations 30 -o {out}"
+            ),
+        )
     };
     let first = run("a");
     run("b");
     for f in ["optimized.toml", "optimize.json"] {
         assert_eq!(
-            read(&dir.join("a").join(f)),
-            read(&dir.join("b").join(f)),
+            read_bytes(&dir.join("a").join(f)),
+            read_bytes(&dir.join("b").join(f)),
             "{f}"
         );
     }
     let s = stdout(&first);
-    assert!(s.contains("objective peak-torque=1,rms-torque=0.5"), "{s}");
-    assert!(s.contains("leg 3 joint 2: peak |torque| (N m)"), "{s}");
+    has(&s, "objective peak-torque=1,rms-torque=0.5");
+    has(&s, "leg 3 joint 2: peak |torque| (N m)");
     // Comments and layout survive: every comment line of the original.
-    let original = std::fs::read_to_string(&sg90).unwrap();
-    let edited = std::fs::read_to_string(dir.join("a/optimized.toml")).unwrap();
+    let original = read(&sg90);
+    let edited = read(dir.join("a/optimized.toml"));
     for line in original.lines().filter(|l| l.trim_start().starts_with('#')) {
         assert!(edited.contains(line), "lost: {line}");
     }
@@ -77,30 +64,24 @@ fn the_same_seed_gives_byte_identical_output_which_passes_check_and_simulates() 
     ] {
         assert!(dir.join("a").join(f).is_file(), "{f}");
     }
-    let html = std::fs::read_to_string(dir.join("a/report.html")).unwrap();
+    let html = read(dir.join("a/report.html"));
     assert!(
         html.contains("Figure 3, after") && html.contains("<table>"),
         "report.html"
     );
     // The optimum passes tripod check and runs with tripod simulate as it is.
-    let o = tripod(&dir, &["check", "a/optimized.toml"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let o = tripod(
+    ok(&dir, &["check", "a/optimized.toml"]);
+    ok(
         &dir,
-        &[
-            "simulate",
-            "a/optimized.toml",
-            "--rate",
-            "100",
-            "--no-plots",
-            "-o",
-            "sim",
-        ],
+        &argv(
+            &["simulate", "a/optimized.toml"],
+            "--rate 100 --no-plots -o sim",
+        ),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     // JSON: the optimum's values within their bounds, and the table's
     // "after" objective no worse than "before".
-    let v: serde_json::Value = serde_json::from_slice(&read(&dir.join("a/optimize.json"))).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_slice(&read_bytes(&dir.join("a/optimize.json"))).unwrap();
     assert_eq!(v["schema"], "tripod.optimize.v1");
     for var in v["variables"].as_array().unwrap() {
         let x = num(&var["after"]);
@@ -110,28 +91,13 @@ fn the_same_seed_gives_byte_identical_output_which_passes_check_and_simulates() 
     assert!(num(&obj["after"]) <= num(&obj["before"]), "{obj}");
     // Another seed is another search (it need not land elsewhere, but it
     // runs and also passes the check).
-    let o = optimize(
+    let v = optimum(
         &dir,
-        &[
-            &sg90,
-            "--objective",
-            "rms-torque",
-            "--vary",
-            "gait.stroke=0.015..0.04",
-            "--seed",
-            "8",
-            "--evaluations",
-            "20",
-            "-o",
-            "c",
-            "--format",
-            "json",
-        ],
+        &[&sg90],
+        "--objective rms-torque --vary gait.stroke=0.015..0.04 --seed 8 --evaluations 20 -o c",
     );
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(json(&o)["seed"], 8);
-    let o = tripod(&dir, &["check", "c/optimized.toml"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(v["seed"], 8);
+    ok(&dir, &["check", "c/optimized.toml"]);
 }
 
 /// Most of the box is infeasible (feet out of reach, the wrong IK branch,
@@ -139,51 +105,26 @@ fn the_same_seed_gives_byte_identical_output_which_passes_check_and_simulates() 
 #[test]
 fn a_mostly_infeasible_box_never_gives_a_design_that_fails_check() {
     let dir = tempdir("optimize-infeasible");
-    let sg90 = servo("sg90");
-    let o = optimize(
+    let v = optimum(
         &dir,
-        &[
-            &sg90,
-            "--objective",
-            "peak-torque",
-            "--vary",
-            "legs[1].foot[1]=0.0..0.3",
-            "--vary",
-            "legs[1].foot[2]=-0.2..0.3",
-            "--vary",
-            "legs[2].branch=positive,negative",
-            "--evaluations",
-            "40",
-            "--format",
-            "json",
-            "-o",
-            "o",
-        ],
+        &[&servo("sg90")],
+        "--objective peak-torque --vary legs[1].foot[1]=0.0..0.3 \
+         --vary legs[1].foot[2]=-0.2..0.3 --vary legs[2].branch=positive,negative \
+         --evaluations 40 -o o",
     );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v = json(&o);
     assert!(v["infeasible"].as_u64().unwrap() > 0, "{v}");
-    let o = tripod(&dir, &["check", "o/optimized.toml"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    ok(&dir, &["check", "o/optimized.toml"]);
     // A box with no feasible design at all: exit 4, one line, nothing written.
     let o = optimize(
         &dir,
-        &[
-            "--objective",
-            "peak-torque",
-            "--vary",
-            "legs[1].foot[1]=0.5..0.9",
-            "--evaluations",
-            "12",
-            "-o",
-            "none",
-        ],
+        4,
+        &[],
+        "--objective peak-torque --vary legs[1].foot[1]=0.5..0.9 --evaluations 12 -o none",
     );
-    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
     let e = stderr(&o);
-    assert!(
-        e.contains("optimize: within the bounds of --vary: no feasible point"),
-        "{e}"
+    has(
+        &e,
+        "optimize: within the bounds of --vary: no feasible point",
     );
     assert_eq!(e.trim_end().lines().count(), 1, "{e}");
     assert!(!dir.join("none/optimized.toml").exists());
@@ -198,35 +139,19 @@ fn a_mostly_infeasible_box_never_gives_a_design_that_fails_check() {
 fn minimum_cycle_time_agrees_with_tripod_fastest() {
     let dir = tempdir("optimize-fastest");
     let sg90 = servo("sg90");
-    let o = tripod(&dir, &["fastest", &sg90, "--format", "json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let f = json(&o);
+    let f = json(&ok(&dir, &["fastest", &sg90, "--format", "json"]));
     let (t, slower_bad) = (num(&f["cycle_time_s"]), num(&f["faster_cycle_time_s"]));
-    let o = optimize(
+    let v = optimum(
         &dir,
-        &[
-            &sg90,
-            "--objective",
-            "cycle-time",
-            "--vary",
-            "gait.cycle_time=0.3..3",
-            "--evaluations",
-            "150",
-            "--format",
-            "json",
-            "-o",
-            "o",
-        ],
+        &[&sg90],
+        "--objective cycle-time --vary gait.cycle_time=0.3..3 --evaluations 150 -o o",
     );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v = json(&o);
     let x = num(&v["variables"][0]["after"]);
     assert!(
         x > slower_bad && x <= t * 1.005,
         "optimum {x} s, fastest {t} s"
     );
-    let o = tripod(&dir, &["check", "o/optimized.toml"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    ok(&dir, &["check", "o/optimized.toml"]);
 }
 
 /// Known optimum 2, by a fine grid: the peak joint torque of the paper's
@@ -238,21 +163,15 @@ fn minimum_cycle_time_agrees_with_tripod_fastest() {
 #[test]
 fn peak_torque_over_one_foothold_matches_a_fine_grid() {
     let dir = tempdir("optimize-grid");
-    let o = tripod(
+    ok(
         &dir,
-        &[
-            "sweep",
-            "--set",
-            "legs[3].foot[1]=-0.0175:-0.0155:201",
-            "--rate",
-            "1000",
-            "-o",
-            "g.csv",
-        ],
+        &argv(
+            &["sweep"],
+            "--set legs[3].foot[1]=-0.0175:-0.0155:201 --rate 1000 -o g.csv",
+        ),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let (h, rows) = read_csv(&dir.join("g.csv"));
-    let (x, t1, t2, ok) = (
+    let (x, t1, t2, feasible) = (
         col(&h, "legs[3].foot[1]"),
         col(&h, "tau1_peak_max_Nm"),
         col(&h, "tau2_peak_max_Nm"),
@@ -260,7 +179,7 @@ fn peak_torque_over_one_foothold_matches_a_fine_grid() {
     );
     let (gx, gv) = rows
         .iter()
-        .filter(|r| &r[ok] == "true")
+        .filter(|r| &r[feasible] == "true")
         .map(|r| {
             let v: f64 = r[t1].parse::<f64>().unwrap().max(r[t2].parse().unwrap());
             (r[x].parse::<f64>().unwrap(), v)
@@ -269,23 +188,11 @@ fn peak_torque_over_one_foothold_matches_a_fine_grid() {
         .unwrap();
     // The grid's best lies inside it, not on its edge.
     assert!(gx > -0.0175 + 1e-5 && gx < -0.0155 - 1e-5, "{gx}");
-    let o = optimize(
+    let v = optimum(
         &dir,
-        &[
-            "--objective",
-            "peak-torque",
-            "--vary",
-            "legs[3].foot[1]=-0.02..0.04",
-            "--evaluations",
-            "200",
-            "--format",
-            "json",
-            "-o",
-            "o",
-        ],
+        &[],
+        "--objective peak-torque --vary legs[3].foot[1]=-0.02..0.04 --evaluations 200 -o o",
     );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v = json(&o);
     let ox = num(&v["variables"][0]["after"]);
     let ov = num(&v["rows"][0]["after"]);
     assert!((ox - gx).abs() <= 2e-5, "optimum {ox}, grid {gx}");
@@ -295,190 +202,91 @@ fn peak_torque_over_one_foothold_matches_a_fine_grid() {
 #[test]
 fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
     let dir = tempdir("optimize-hostile");
-    for (args, code, want) in [
-        (
-            &[
-                "--objective",
-                "peak-torque",
-                "--vary",
-                "gait.strok=0.01..0.02",
-            ][..],
+    let refused = |args: &[&str], want: &str| {
+        fails(
+            &dir,
             2,
+            &[&["optimize", "--quiet"][..], args].concat(),
+            want,
+        );
+    };
+    // A bad range beside a good objective.
+    for (vary, want) in [
+        (
+            "gait.strok=0.01..0.02",
             "--vary: `gait.strok` = 0.01: the config does not take it: gait.strok: unknown field `strok`, expected one of",
         ),
         (
-            &[
-                "--objective",
-                "peak-torque",
-                "--vary",
-                "gait.stroke=0.02..0.02",
-            ],
-            2,
+            "gait.stroke=0.02..0.02",
             "--vary: `gait.stroke=0.02..0.02`: the range 0.02 .. 0.02 is empty (allowed: LO < HI)",
         ),
+        ("gait.stroke=0.04..0.02", "is empty (allowed: LO < HI)"),
         (
-            &[
-                "--objective",
-                "peak-torque",
-                "--vary",
-                "gait.stroke=0.04..0.02",
-            ],
-            2,
-            "is empty (allowed: LO < HI)",
-        ),
-        (
-            &[
-                "--objective",
-                "peak-torque",
-                "--vary",
-                "gait.stroke=nan..0.02",
-            ],
-            2,
+            "gait.stroke=nan..0.02",
             "--vary: `gait.stroke=nan..0.02`: LO `nan` is not finite",
         ),
+        ("gait.stroke=0.01..inf", "HI `inf` is not finite"),
         (
-            &[
-                "--objective",
-                "peak-torque",
-                "--vary",
-                "gait.stroke=0.01..inf",
-            ],
-            2,
-            "HI `inf` is not finite",
-        ),
-        (
-            &["--objective", "peak-torque", "--vary", "gait.stroke"],
-            2,
+            "gait.stroke",
             "--vary: `gait.stroke` is not KEY=LO..HI (a range) or KEY=A,B,... (choices)",
         ),
+        ("gait.stroke=x..1", "LO `x` is not a number"),
         (
-            &["--objective", "peak-torque", "--vary", "gait.stroke=x..1"],
-            2,
-            "LO `x` is not a number",
-        ),
-        (
-            &[
-                "--objective",
-                "peak-torque",
-                "--vary",
-                "legs[1].branch=up,down",
-            ],
-            2,
+            "legs[1].branch=up,down",
             "--vary: `legs[1].branch` = up: the config does not take it",
         ),
+        ("legs[1].branch=positive", "at least two choices"),
         (
-            &[
-                "--objective",
-                "peak-torque",
-                "--vary",
-                "legs[1].branch=positive",
-            ],
-            2,
-            "at least two choices",
-        ),
-        (
-            &["--objective", "peak-torque", "--vary", "gait.mode=0.1..0.2"],
-            2,
+            "gait.mode=0.1..0.2",
             "`gait.mode` is a string, not a number",
         ),
+    ] {
+        refused(&["--objective", "peak-torque", "--vary", vary], want);
+    }
+    // A bad objective beside a good range.
+    let vary = "gait.stroke=0.01..0.02";
+    for (objective, want) in [
         (
-            &[
-                "--objective",
-                "peak-torque",
-                "--vary",
-                "gait.stroke=0.01..0.02",
-                "--vary",
-                "gait.stroke=0.02..0.03",
-            ],
-            2,
-            "`gait.stroke` is varied twice",
-        ),
-        (
-            &["--objective", "peak", "--vary", "gait.stroke=0.01..0.02"],
-            2,
+            "peak",
             "--objective: `peak` is not an objective (allowed: peak-torque, peak-hip-torque, peak-knee-torque, rms-torque, energy-per-metre, cycle-time, required-adhesion",
         ),
         (
-            &[
-                "--objective",
-                "peak-torque=-1",
-                "--vary",
-                "gait.stroke=0.01..0.02",
-            ],
-            2,
+            "peak-torque=-1",
             "--objective: the weight `-1` of peak-torque is not a number in (0, 1e12]",
         ),
+        ("peak-torque=nan", "the weight `nan`"),
+        ("", "--objective: the objective is empty"),
         (
-            &[
-                "--objective",
-                "peak-torque=nan",
-                "--vary",
-                "gait.stroke=0.01..0.02",
-            ],
-            2,
-            "the weight `nan`",
-        ),
-        (
-            &["--objective", "", "--vary", "gait.stroke=0.01..0.02"],
-            2,
-            "--objective: the objective is empty",
-        ),
-        (
-            &[
-                "--objective",
-                "required-adhesion",
-                "--vary",
-                "gait.stroke=0.01..0.02",
-            ],
-            2,
+            "required-adhesion",
             "--objective: required-adhesion needs contacts",
         ),
+    ] {
+        refused(&["--objective", objective, "--vary", vary], want);
+    }
+    // A good objective and range, and then a bad flag.
+    for (flag, value, want) in [
         (
-            &[
-                "--objective",
-                "peak-torque",
-                "--vary",
-                "gait.stroke=0.01..0.02",
-                "--evaluations",
-                "0",
-            ],
-            2,
+            "--vary",
+            "gait.stroke=0.02..0.03",
+            "`gait.stroke` is varied twice",
+        ),
+        (
+            "--evaluations",
+            "0",
             "--evaluations: 0 is out of range (allowed: 1 to 100000)",
         ),
-        (
-            &[
-                "--objective",
-                "peak-torque",
-                "--vary",
-                "gait.stroke=0.01..0.02",
-                "--evaluations",
-                "-5",
-            ],
-            2,
-            "--evaluations: -5 is out of range",
-        ),
+        ("--evaluations", "-5", "--evaluations: -5 is out of range"),
     ] {
-        let o = optimize(&dir, args);
-        assert_eq!(o.status.code(), Some(code), "{args:?}: {}", stderr(&o));
-        let e = stderr(&o);
-        assert!(e.contains(want), "{args:?}: {e}");
-        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+        refused(
+            &["--objective", "peak-torque", "--vary", vary, flag, value],
+            want,
+        );
     }
     // Without --vary or --objective (and no [optimize]): the flag is named.
-    let o = optimize(&dir, &["--objective", "peak-torque"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("--vary: nothing to vary"),
-        "{}",
-        stderr(&o)
-    );
-    let o = optimize(&dir, &["--vary", "gait.stroke=0.01..0.02"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("--objective: no objective"),
-        "{}",
-        stderr(&o)
-    );
+    let o = optimize(&dir, 2, &[], "--objective peak-torque");
+    has(&stderr(&o), "--vary: nothing to vary");
+    let o = optimize(&dir, 2, &[], "--vary gait.stroke=0.01..0.02");
+    has(&stderr(&o), "--objective: no objective");
     assert!(
         !dir.join("results").exists(),
         "a failed run wrote its folder"
@@ -490,28 +298,11 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
 #[test]
 fn required_adhesion_is_minimised_with_contacts() {
     let dir = tempdir("optimize-adhesion");
-    let cups = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../configs/hazra-hui-cups.toml")
-        .to_string_lossy()
-        .into_owned();
-    let o = optimize(
+    let v = optimum(
         &dir,
-        &[
-            &cups,
-            "--objective",
-            "required-adhesion",
-            "--vary",
-            "gait.stroke=0.02..0.04",
-            "--evaluations",
-            "8",
-            "--format",
-            "json",
-            "-o",
-            "o",
-        ],
+        &[&config("hazra-hui-cups.toml")],
+        "--objective required-adhesion --vary gait.stroke=0.02..0.04 --evaluations 8 -o o",
     );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v = json(&o);
     let row = v["rows"]
         .as_array()
         .unwrap()
@@ -519,8 +310,7 @@ fn required_adhesion_is_minimised_with_contacts() {
         .find(|r| r["name"] == "required-adhesion (N)")
         .unwrap_or_else(|| panic!("{v}"));
     assert!(num(&row["after"]) > 0.0, "{row}");
-    let o = tripod(&dir, &["check", "o/optimized.toml"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    ok(&dir, &["check", "o/optimized.toml"]);
 }
 
 /// `[optimize]` in the config: its objective, variables, seed and budget
@@ -529,51 +319,36 @@ fn required_adhesion_is_minimised_with_contacts() {
 #[test]
 fn the_optimize_section_of_a_config() {
     let dir = tempdir("optimize-section");
-    let text = format!(
-        "{}\n[optimize]\nobjective = \"peak-hip-torque\"\nvary = [\"gait.stroke=0.015..0.04\", \"legs[3].foot[1]=-0.01..0.03\"]\nseed = 3\nevaluations = 16\n",
-        tripod_config::PAPER_ROBOT_TOML
+    let section = |body: &str| format!("{}\n[optimize]\n{body}\n", tripod_config::PAPER_ROBOT_TOML);
+    write(
+        &dir,
+        "opt.toml",
+        &section(
+            "objective = \"peak-hip-torque\"\nvary = [\"gait.stroke=0.015..0.04\", \"legs[3].foot[1]=-0.01..0.03\"]\nseed = 3\nevaluations = 16",
+        ),
     );
-    std::fs::write(dir.join("opt.toml"), &text).unwrap();
-    let o = optimize(&dir, &["opt.toml", "--format", "json", "-o", "a"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v = json(&o);
+    let v = optimum(&dir, &["opt.toml"], "-o a");
     assert_eq!(v["objective"], "peak-hip-torque");
     assert_eq!(v["seed"], 3);
     assert_eq!(v["budget"], 16);
     assert_eq!(v["variables"].as_array().unwrap().len(), 2);
     // The section survives into optimized.toml, which check and optimize read.
-    let edited = std::fs::read_to_string(dir.join("a/optimized.toml")).unwrap();
+    let edited = read(dir.join("a/optimized.toml"));
     assert!(edited.contains("[optimize]\nobjective = \"peak-hip-torque\""));
-    let o = tripod(&dir, &["check", "a/optimized.toml"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    ok(&dir, &["check", "a/optimized.toml"]);
     // Flags win.
-    let o = optimize(
+    let v = optimum(
         &dir,
-        &[
-            "opt.toml",
-            "--objective",
-            "rms-torque",
-            "--vary",
-            "gait.stroke=0.02..0.03",
-            "--evaluations",
-            "8",
-            "--seed",
-            "4",
-            "--format",
-            "json",
-            "-o",
-            "b",
-        ],
+        &["opt.toml"],
+        "--objective rms-torque --vary gait.stroke=0.02..0.03 --evaluations 8 --seed 4 -o b",
     );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v = json(&o);
     assert_eq!(v["objective"], "rms-torque");
     assert_eq!(
         (v["seed"].as_u64(), v["budget"].as_u64()),
         (Some(4), Some(8))
     );
     assert_eq!(v["variables"].as_array().unwrap().len(), 1);
-    for (section, want) in [
+    for (i, (body, want)) in [
         (
             "objective = \"peak\"\nvary = [\"gait.stroke=0.01..0.02\"]",
             ":13: optimize.objective: `peak` is not an objective (allowed:",
@@ -592,16 +367,14 @@ fn the_optimize_section_of_a_config() {
             "optimize.objective = \"\" is out of range (allowed: printable text",
         ),
         ("budget = 3", "budget"),
-    ] {
-        let text = format!(
-            "{}\n[optimize]\n{section}\n",
-            tripod_config::PAPER_ROBOT_TOML
-        );
-        std::fs::write(dir.join("bad.toml"), &text).unwrap();
-        let o = optimize(&dir, &["bad.toml", "-o", "c"]);
-        assert_eq!(o.status.code(), Some(3), "{section}: {}", stderr(&o));
-        let e = stderr(&o);
-        assert!(e.contains("bad.toml") && e.contains(want), "{section}: {e}");
-        assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        // A file of its own for each case, which the error must name.
+        let name = format!("bad{i}.toml");
+        write(&dir, &name, &section(body));
+        let e = fails(&dir, 3, &["optimize", "--quiet", &name, "-o", "c"], want);
+        assert!(e.contains(&name), "{body}: {e}");
     }
 }

@@ -2,12 +2,18 @@
 
 use super::*;
 
+/// The largest number in the column `name`.
+fn largest(header: &[String], rows: &[csv::StringRecord], name: &str) -> f64 {
+    let c = col(header, name);
+    rows.iter()
+        .map(|r| r[c].parse::<f64>().unwrap())
+        .fold(0.0, f64::max)
+}
+
 #[test]
 fn simulate_with_no_arguments_writes_results_for_the_paper_robot() {
     let dir = tempdir("default");
-    let o = tripod(&dir, &["simulate"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = stdout(&o);
+    let out = stdout(&ok(&dir, &["simulate"]));
     assert!(
         out.contains("Hazra & Hui") && out.contains("fixed-feet") && out.contains("slide"),
         "{out}"
@@ -28,11 +34,7 @@ fn simulate_with_no_arguments_writes_results_for_the_paper_robot() {
         }
     }
     // Support feet stay put in fixed-feet mode.
-    let slide = col(&header, "leg3_slide_m");
-    let worst = rows
-        .iter()
-        .map(|r| r[slide].parse::<f64>().unwrap())
-        .fold(0.0, f64::max);
+    let worst = largest(&header, &rows, "leg3_slide_m");
     assert!(worst < 1e-9, "{worst}");
 }
 
@@ -40,32 +42,19 @@ fn simulate_with_no_arguments_writes_results_for_the_paper_robot() {
 fn simulate_with_a_config_file_rate_cycles_and_mode() {
     let dir = tempdir("file");
     let cfg = paper_config();
-    let o = tripod(
+    let o = ok(
         &dir,
-        &[
-            "simulate",
-            cfg.to_str().unwrap(),
-            "--out",
-            "o",
-            "--rate",
-            "100",
-            "--cycles",
-            "2",
-            "--mode",
-            "paper",
-        ],
+        &argv(
+            &["simulate", &cfg],
+            "--out o --rate 100 --cycles 2 --mode paper",
+        ),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let (header, rows) = read_csv(&dir.join("o/simulation.csv"));
     assert_eq!(rows.len(), 1201);
     let phase = col(&header, "leg1_phase");
     assert_eq!(&rows[50][phase], "swing");
     assert_eq!(&rows[250][phase], "support");
-    let slide = col(&header, "leg1_slide_m");
-    let worst = rows
-        .iter()
-        .map(|r| r[slide].parse::<f64>().unwrap())
-        .fold(0.0, f64::max);
+    let worst = largest(&header, &rows, "leg1_slide_m");
     assert!(worst > 5e-4, "paper mode slides: {worst}");
     assert!(stdout(&o).contains("paper gait"));
 }
@@ -73,30 +62,18 @@ fn simulate_with_a_config_file_rate_cycles_and_mode() {
 #[test]
 fn an_infeasible_gait_fails_with_exit_4_naming_leg_and_time_and_keeps_old_results() {
     let dir = tempdir("infeasible");
-    let o = tripod(&dir, &["simulate", "--rate", "10"]);
-    assert!(o.status.success());
+    ok(&dir, &["simulate", "--rate", "10"]);
     let good = std::fs::read(dir.join("results/simulation.csv")).unwrap();
-    let text = std::fs::read_to_string(paper_config())
-        .unwrap()
-        .replace("stroke = 0.03", "stroke = 0.12");
-    std::fs::write(dir.join("long.toml"), text).unwrap();
-    let o = tripod(&dir, &["simulate", "long.toml", "--rate", "10"]);
-    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
-    let e = stderr(&o);
-    assert!(
-        e.contains("long.toml: gait: at t = ") && e.contains("leg "),
-        "{e}"
-    );
+    paper_with(&dir, "long.toml", "stroke = 0.03", "stroke = 0.12");
+    let e = stderr(&exits(&dir, 4, &["simulate", "long.toml", "--rate", "10"]));
+    has(&e, "long.toml: gait: at t = ");
+    has(&e, "leg ");
     assert_eq!(
         std::fs::read(dir.join("results/simulation.csv")).unwrap(),
         good,
         "old results intact"
     );
-    let leftovers: Vec<_> = std::fs::read_dir(dir.join("results"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with('.'))
-        .collect();
+    let leftovers = hidden(&dir.join("results"));
     assert!(
         leftovers.is_empty(),
         "no temporary files left: {leftovers:?}"
@@ -107,13 +84,13 @@ fn an_infeasible_gait_fails_with_exit_4_naming_leg_and_time_and_keeps_old_result
 fn an_unwritable_output_folder_fails_with_exit_5() {
     let dir = tempdir("unwritable");
     std::fs::write(dir.join("file"), "x").unwrap();
-    let o = tripod(&dir, &["simulate", "--rate", "10", "--out", "file/sub"]);
-    assert_eq!(o.status.code(), Some(5), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("file/sub") && stderr(&o).contains("cannot write"),
-        "{}",
-        stderr(&o)
-    );
+    let e = stderr(&exits(
+        &dir,
+        5,
+        &["simulate", "--rate", "10", "--out", "file/sub"],
+    ));
+    has(&e, "file/sub");
+    has(&e, "cannot write");
 }
 
 /// Regression: a failure at the last step (the rename onto a folder) used to
@@ -122,20 +99,16 @@ fn an_unwritable_output_folder_fails_with_exit_5() {
 fn a_failed_rename_leaves_no_temporary_file() {
     let dir = tempdir("rename");
     std::fs::create_dir_all(dir.join("out/simulation.csv")).unwrap();
-    let o = tripod(
+    exits(
         &dir,
+        5,
         &["simulate", "--rate", "10", "--out", "out", "--no-plots"],
     );
-    assert_eq!(o.status.code(), Some(5), "{}", stderr(&o));
     std::fs::create_dir_all(dir.join("robot.urdf")).unwrap();
-    let o = tripod(&dir, &["export", "urdf", "-o", "robot.urdf"]);
-    assert_eq!(o.status.code(), Some(5), "{}", stderr(&o));
+    exits(&dir, 5, &["export", "urdf", "-o", "robot.urdf"]);
     for d in [dir.join("out"), dir.clone()] {
-        let tmp: Vec<_> = std::fs::read_dir(&d)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|n| n.contains(".tmp-"))
-            .collect();
+        let mut tmp = names(&d);
+        tmp.retain(|n| n.contains(".tmp-"));
         assert!(tmp.is_empty(), "{}: {tmp:?}", d.display());
     }
 }
@@ -143,9 +116,10 @@ fn a_failed_rename_leaves_no_temporary_file() {
 #[test]
 fn simulate_and_report_json_agree_with_each_other_and_the_csv() {
     let dir = tempdir("json-sim");
-    let o = tripod(&dir, &["simulate", "--rate", "100", "--format", "json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let s = json(&o);
+    let s = json(&ok(
+        &dir,
+        &["simulate", "--rate", "100", "--format", "json"],
+    ));
     assert_eq!(s["schema"], "tripod.simulate.v1");
     assert_eq!(s["samples"], 601);
     assert_eq!(num(&s["rate_hz"]), 100.0);
@@ -187,9 +161,7 @@ fn simulate_and_report_json_agree_with_each_other_and_the_csv() {
         );
     }
 
-    let o = tripod(&dir, &["report", "--rate", "100", "--format", "json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let r = json(&o);
+    let r = json(&ok(&dir, &["report", "--rate", "100", "--format", "json"]));
     assert_eq!(r["schema"], "tripod.report.v1");
     assert_eq!(r["samples"], 601);
     for k in 0..6 {
@@ -224,33 +196,32 @@ fn simulate_and_report_json_agree_with_each_other_and_the_csv() {
 fn huge_runs_are_refused_at_once_and_long_gaits_still_check() {
     let dir = tempdir("huge");
     let started = std::time::Instant::now();
-    for args in [
-        &["simulate", "--rate", "100000", "--cycles", "10000"][..],
-        &["report", "--rate", "100000", "--cycles", "10000"][..],
-    ] {
-        let o = tripod(&dir, args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    for cmd in ["simulate", "report"] {
+        let e = stderr(&exits(
+            &dir,
+            2,
+            &[cmd, "--rate", "100000", "--cycles", "10000"],
+        ));
         assert!(
-            stderr(&o).contains("6000000001 samples (allowed: up to 10000000"),
-            "{}",
-            stderr(&o)
+            e.contains("6000000001 samples (allowed: up to 10000000"),
+            "{cmd}: {e}"
         );
     }
-    let text = std::fs::read_to_string(paper_config())
-        .unwrap()
-        .replace("cycle_time = 6.0", "cycle_time = 1e300");
-    std::fs::write(dir.join("forever.toml"), text).unwrap();
+    paper_with(
+        &dir,
+        "forever.toml",
+        "cycle_time = 6.0",
+        "cycle_time = 1e300",
+    );
     // A cycle of 1e300 s is out of gait.cycle_time's range: an input error.
     for args in [
         &["report", "forever.toml", "--rate", "1"][..],
         &["check", "forever.toml"],
     ] {
-        let o = tripod(&dir, args);
-        assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+        let e = stderr(&exits(&dir, 3, args));
         assert!(
-            stderr(&o).contains("gait.cycle_time = 1e300 is out of range"),
-            "{}",
-            stderr(&o)
+            e.contains("gait.cycle_time = 1e300 is out of range"),
+            "{args:?}: {e}"
         );
     }
     assert!(
@@ -258,13 +229,8 @@ fn huge_runs_are_refused_at_once_and_long_gaits_still_check() {
         "refused at once: {:?}",
         started.elapsed()
     );
-    let text = std::fs::read_to_string(paper_config())
-        .unwrap()
-        .replace("cycle_time = 6.0", "cycle_time = 3e4");
-    std::fs::write(dir.join("slow.toml"), text).unwrap();
-    let o = tripod(&dir, &["check", "slow.toml", "--format", "json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let c = json(&o);
+    paper_with(&dir, "slow.toml", "cycle_time = 6.0", "cycle_time = 3e4");
+    let c = json(&ok(&dir, &["check", "slow.toml", "--format", "json"]));
     assert_eq!(c["gait_check"]["poses"], 10_000_000);
     assert!(num(&c["gait_check"]["rate_hz"]) < 1000.0);
 }
@@ -272,14 +238,12 @@ fn huge_runs_are_refused_at_once_and_long_gaits_still_check() {
 #[test]
 fn report_says_in_one_line_why_the_papers_ranges_differ() {
     let dir = tempdir("reportwhy");
-    let o = tripod(&dir, &["report", "--rate", "50"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
+    let text = stdout(&ok(&dir, &["report", "--rate", "50"]));
     let why: Vec<&str> = text
         .lines()
         .filter(|l| l.contains("why they differ"))
         .collect();
-    assert_eq!(why.len(), 1, "{}", stdout(&o));
+    assert_eq!(why.len(), 1, "{text}");
     assert!(
         why[0].contains("foot reactions") && why[0].contains("docs/dynamics.md"),
         "{}",
@@ -298,30 +262,26 @@ fn report_says_in_one_line_why_the_papers_ranges_differ() {
     let expected = format!("why they differ ({:.0}x, {:.0}x)", ratio(0), ratio(1));
     assert!(why[0].contains(&expected), "{expected}: {}", why[0]);
     // Without foot reactions (the paper-reading config) they are not named.
-    let p = paper_config().with_file_name("hazra-hui-paper-reading.toml");
-    let o = tripod(&dir, &["report", p.to_str().unwrap(), "--rate", "50"]);
-    let text = stdout(&o);
+    let p = config("hazra-hui-paper-reading.toml");
+    let text = stdout(&tripod(&dir, &["report", &p, "--rate", "50"]));
     let line = text
         .lines()
         .find(|l| l.contains("why they differ"))
         .unwrap();
     assert!(!line.contains("foot reactions"), "{line}");
-    let docs = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/dynamics.md"),
-    )
-    .unwrap();
+    let docs = read(repo("docs/dynamics.md"));
     assert!(docs.contains("## Reproduction of the paper's figures"));
 }
 
 #[test]
 fn simulate_takes_o_as_short_for_out() {
     let dir = tempdir("shorto");
-    let o = tripod(&dir, &["simulate", "--rate", "10", "-o", "R", "--no-plots"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        stdout(&o).contains("wrote R/simulation.csv"),
-        "{}",
-        stdout(&o)
+    has(
+        &stdout(&ok(
+            &dir,
+            &["simulate", "--rate", "10", "-o", "R", "--no-plots"],
+        )),
+        "wrote R/simulation.csv",
     );
     assert!(dir.join("R/simulation.csv").exists());
 }

@@ -1,63 +1,102 @@
 //! The stability analysis of `tripod check` / `tripod report` (issue 11,
 //! docs/stability.md).
 
-use super::{json, num, stderr, stdout, tempdir, tripod};
-use std::path::{Path, PathBuf};
+use super::*;
 
-fn cups_config() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-cups.toml")
+fn cups_config() -> String {
+    config("hazra-hui-cups.toml")
 }
 
+/// The cups config's surface: a wall, gravity along it.
+const WALL: &str = "gravity = [0.0, -9.81, 0.0]";
+
+/// Point feet that hold nothing.
+const POINT: &str = "model = \"point\"\nmu = 0.5";
+
+/// Point feet that hold 50 N each.
+const POINT_50: &str = "model = \"point\"\nholding_force = 50.0\nmu = 0.5";
+
+/// Bonded pads: they hold whatever the gait asks.
+const PAD: &str = "model = \"pad\"\nholding_force = 1000.0\nmu = 5.0\nmoment_capacity = 100.0";
+
 /// The cups config with every foot's contact replaced by `contact`, and the
-/// surface's gravity line replaced by `gravity`.
-fn variant(dir: &Path, name: &str, contact: &str, gravity: &str) -> PathBuf {
-    let text = std::fs::read_to_string(cups_config()).unwrap();
+/// surface's gravity line replaced by `gravity`; returns its path.
+fn variant(dir: &Path, name: &str, contact: &str, gravity: &str) -> String {
+    let text = read(cups_config());
     let cup = "model = \"suction-cup\"\nradius = 0.01\nholding_force = 20.0\nmu = 0.5\n";
     assert_eq!(text.matches(cup).count(), 3);
     let text = text
         .replace(cup, &format!("{contact}\n"))
         .replace("gravity = [0.0, -9.81, 0.0]", gravity);
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
+    write(dir, name, &text)
+}
+
+/// `text` with its one `from` made `to`.
+#[track_caller]
+fn replace_once(text: &str, from: &str, to: &str) -> String {
+    assert_eq!(text.matches(from).count(), 1, "{from}");
+    text.replacen(from, to, 1)
+}
+
+/// What `tripod args...` said when the robot fell (exit 4, one line).
+#[track_caller]
+fn falls(dir: &Path, args: &[&str]) -> String {
+    let err = stderr(&exits(dir, 4, args));
+    assert_eq!(err.lines().count(), 1, "{err}");
+    err
+}
+
+/// The `stability` object of `tripod args... --format json`, which must
+/// succeed.
+#[track_caller]
+fn stability(dir: &Path, args: &[&str]) -> serde_json::Value {
+    let args = [args, &["--format", "json"]].concat();
+    json(&ok(dir, &args))["stability"].clone()
+}
+
+/// Whether leg `leg` (1-based) is a support leg at the CSV row `r`.
+fn support(h: &[String], r: &csv::StringRecord, leg: usize) -> bool {
+    &r[col(h, &format!("leg{leg}_phase"))] == "support"
+}
+
+/// How many legs support the robot at the CSV row `r`.
+fn supports(h: &[String], r: &csv::StringRecord) -> usize {
+    (1..=3).filter(|&l| support(h, r, l)).count()
+}
+
+/// Over the support samples of a run's CSV: how many there are, and the
+/// largest gap between a foot's tangential force (the stability columns)
+/// and the length of its in-plane force (the dynamics').
+fn tangential_gap(h: &[String], rows: &[csv::StringRecord]) -> (usize, f64) {
+    let (mut support_samples, mut gap) = (0, 0.0f64);
+    for r in rows {
+        for leg in (1..=3).filter(|&l| support(h, r, l)) {
+            let v = |name: &str| -> f64 { r[col(h, &format!("leg{leg}_{name}"))].parse().unwrap() };
+            support_samples += 1;
+            let planar = v("force_x_N").hypot(v("force_y_N"));
+            gap = gap.max((v("tangential_N") - planar).abs());
+        }
+    }
+    (support_samples, gap)
 }
 
 #[test]
 fn point_feet_with_h_above_the_wall_tip_at_the_first_two_foot_instant() {
     let dir = tempdir("stab-point");
-    let p = variant(
-        &dir,
-        "point.toml",
-        "model = \"point\"\nmu = 0.5",
-        "gravity = [0.0, -9.81, 0.0]",
-    );
-    let o = tripod(&dir, &["check", p.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
-    let err = stderr(&o);
-    assert_eq!(err.lines().count(), 1, "{err}");
+    let p = variant(&dir, "point.toml", POINT, WALL);
+    let err = falls(&dir, &["check", &p]);
     // Every instant has two feet on the wall (fixed-feet gait), the first at t = 0.
     assert!(
         err.contains("t = 0.000 s, stage 1") && err.contains("tip"),
         "{err}"
     );
-    assert!(err.contains("feet on the surface: 2 3"), "{err}");
+    has(&err, "feet on the surface: 2 3");
     // W h |u_x| with the support line of feet 2 and 3 is 0.036915 N m; the
     // sample at t = 0 also carries the links' start-of-phase acceleration
     // (the LSPB boundary convention, docs/gait.md), 0.036919 N m in all.
-    assert!(err.contains("moment required 0.036919 N m"), "{err}");
+    has(&err, "moment required 0.036919 N m");
     // --allow-falls reports instead.
-    let o = tripod(
-        &dir,
-        &[
-            "check",
-            p.to_str().unwrap(),
-            "--allow-falls",
-            "--format",
-            "json",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let s = &json(&o)["stability"];
+    let s = stability(&dir, &["check", &p, "--allow-falls"]);
     assert_eq!(s["falling_samples"], s["samples"]);
     assert!(
         s["stages"][2]["fall"]
@@ -70,11 +109,8 @@ fn point_feet_with_h_above_the_wall_tip_at_the_first_two_foot_instant() {
 #[test]
 fn bonded_feet_do_not_fall() {
     let dir = tempdir("stab-bonded");
-    let pad = "model = \"pad\"\nholding_force = 1000.0\nmu = 5.0\nmoment_capacity = 100.0";
-    let p = variant(&dir, "bonded.toml", pad, "gravity = [0.0, -9.81, 0.0]");
-    let o = tripod(&dir, &["check", p.to_str().unwrap(), "--format", "json"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let s = &json(&o)["stability"];
+    let p = variant(&dir, "bonded.toml", PAD, WALL);
+    let s = stability(&dir, &["check", &p]);
     assert_eq!(num(&s["falling_samples"]), 0.0);
     assert!(num(&s["min_safety_factor"]) > 100.0);
 }
@@ -83,10 +119,7 @@ fn bonded_feet_do_not_fall() {
 fn ten_mm_cups_hold_and_match_the_hand_case() {
     let dir = tempdir("stab-cups");
     let c = cups_config();
-    let o = tripod(&dir, &["check", c.to_str().unwrap(), "--format", "json"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let v = json(&o);
-    let s = &v["stability"];
+    let s = stability(&dir, &["check", &c]);
     assert_eq!(num(&s["falling_samples"]), 0.0);
     // Stage 3, support line horizontal: S (W / 2) h / r (docs/stability.md
     // section 7) with W = 1.3930 N, h = 0.05 m, r = 0.01 m: 5.224 N; the
@@ -102,16 +135,14 @@ fn ten_mm_cups_hold_and_match_the_hand_case() {
     assert!((smallest - hand).abs() / hand < 1e-3, "{smallest}");
     // Text: one line per stage.
     // (At 100 Hz: the report's run solves the contact problem at every sample.)
-    let o = tripod(&dir, &["report", c.to_str().unwrap(), "--rate", "100"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let out = stdout(&o);
-    assert!(
-        out.contains("stage 3 (feet 1 2): required holding force foot 1 5.22"),
-        "{out}"
+    let out = stdout(&ok(&dir, &["report", &c, "--rate", "100"]));
+    has(
+        &out,
+        "stage 3 (feet 1 2): required holding force foot 1 5.22",
     );
-    assert!(
-        out.contains("smallest holding force that keeps the cycle on the wall"),
-        "{out}"
+    has(
+        &out,
+        "smallest holding force that keeps the cycle on the wall",
     );
 }
 
@@ -120,9 +151,7 @@ fn the_ceiling_prints_its_figures() {
     let dir = tempdir("stab-ceiling");
     let cup = "model = \"suction-cup\"\nradius = 0.01\nholding_force = 20.0\nmu = 0.5";
     let p = variant(&dir, "ceiling.toml", cup, "gravity = [0.0, 0.0, 9.81]");
-    let o = tripod(&dir, &["check", p.to_str().unwrap(), "--format", "json"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let v = json(&o);
+    let v = json(&ok(&dir, &["check", &p, "--format", "json"]));
     assert_eq!(v["dynamics"]["gravity_m_s2"], serde_json::json!([0.0, 0.0]));
     let s = &v["stability"];
     // Hanging, each of two cups pulls at least W / 2: S W / 2 = 1.045 N,
@@ -140,8 +169,7 @@ fn the_ceiling_prints_its_figures() {
 #[test]
 fn configs_without_contacts_have_no_stability_output() {
     let dir = tempdir("stab-none");
-    let o = tripod(&dir, &["check", "--format", "json"]);
-    assert_eq!(o.status.code(), Some(0));
+    let o = ok(&dir, &["check", "--format", "json"]);
     assert!(json(&o).get("stability").is_none());
     let o = tripod(&dir, &["check"]);
     assert!(!stdout(&o).contains("stability"));
@@ -150,11 +178,8 @@ fn configs_without_contacts_have_no_stability_output() {
 /// The first data row (0-based) with exactly two support feet, from the
 /// phase columns of a run's CSV (the gait alone, not the stability code).
 fn first_two_foot_row(header: &[String], rows: &[csv::StringRecord]) -> usize {
-    let phase: Vec<usize> = (1..=3)
-        .map(|l| super::col(header, &format!("leg{l}_phase")))
-        .collect();
     rows.iter()
-        .position(|r| phase.iter().filter(|&&c| &r[c] == "support").count() == 2)
+        .position(|r| supports(header, r) == 2)
         .expect("a sample with two support feet")
 }
 
@@ -162,84 +187,38 @@ fn first_two_foot_row(header: &[String], rows: &[csv::StringRecord]) -> usize {
 fn simulate_point_feet_tip_at_the_first_two_foot_sample() {
     let dir = tempdir("stab-sim-point");
     // The instant, from a run that holds (bonded pads), by its phases.
-    let pad = "model = \"pad\"\nholding_force = 1000.0\nmu = 5.0\nmoment_capacity = 100.0";
-    let bonded = variant(&dir, "bonded.toml", pad, "gravity = [0.0, -9.81, 0.0]");
-    let o = tripod(
+    let bonded = variant(&dir, "bonded.toml", PAD, WALL);
+    ok(
         &dir,
-        &[
-            "simulate",
-            bonded.to_str().unwrap(),
-            "--no-plots",
-            "--rate",
-            "100",
-            "-o",
-            "bonded",
-        ],
+        &argv(&["simulate", &bonded], "--no-plots --rate 100 -o bonded"),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let (h, rows) = super::read_csv(&dir.join("bonded/simulation.csv"));
+    let (h, rows) = read_csv(&dir.join("bonded/simulation.csv"));
     let k = first_two_foot_row(&h, &rows);
-    let t0: f64 = rows[k][super::col(&h, "t_s")].parse().unwrap();
-    let falls = super::col(&h, "falls");
-    assert!(rows.iter().all(|r| &r[falls] == "0"));
+    let t0: f64 = rows[k][col(&h, "t_s")].parse().unwrap();
+    let falls_col = col(&h, "falls");
+    assert!(rows.iter().all(|r| &r[falls_col] == "0"));
 
-    let p = variant(
-        &dir,
-        "point.toml",
-        "model = \"point\"\nmu = 0.5",
-        "gravity = [0.0, -9.81, 0.0]",
-    );
-    let o = tripod(
-        &dir,
-        &[
-            "simulate",
-            p.to_str().unwrap(),
-            "--no-plots",
-            "--rate",
-            "100",
-            "-o",
-            "point",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
-    let err = stderr(&o);
-    assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(
-        err.contains(&format!(
-            "t = {t0:.3} s, stage 1: falls by tip about the support line"
-        )),
-        "{err}"
+    let p = variant(&dir, "point.toml", POINT, WALL);
+    let run = argv(&["simulate", &p], "--no-plots --rate 100 -o point");
+    let err = falls(&dir, &run);
+    has(
+        &err,
+        &format!("t = {t0:.3} s, stage 1: falls by tip about the support line"),
     );
     // Nothing half-written.
     assert!(!dir.join("point/simulation.csv").exists());
 
     // --allow-falls: every two-point-foot sample is marked, its feet empty.
-    let o = tripod(
+    let v = json(&ok(
         &dir,
-        &[
-            "simulate",
-            p.to_str().unwrap(),
-            "--no-plots",
-            "--rate",
-            "100",
-            "-o",
-            "point",
-            "--allow-falls",
-            "--format",
-            "json",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let v = json(&o);
-    let (h, rows) = super::read_csv(&dir.join("point/simulation.csv"));
-    let (falls, normal) = (super::col(&h, "falls"), super::col(&h, "leg1_normal_N"));
-    let phase: Vec<usize> = (1..=3)
-        .map(|l| super::col(&h, &format!("leg{l}_phase")))
-        .collect();
+        &[&run[..], &["--allow-falls", "--format", "json"]].concat(),
+    ));
+    let (h, rows) = read_csv(&dir.join("point/simulation.csv"));
+    let (falls_col, normal) = (col(&h, "falls"), col(&h, "leg1_normal_N"));
     let mut marked = 0;
     for r in &rows {
-        let two = phase.iter().filter(|&&c| &r[c] == "support").count() == 2;
-        assert_eq!(&r[falls] == "1", two);
+        let two = supports(&h, r) == 2;
+        assert_eq!(&r[falls_col] == "1", two);
         if two {
             marked += 1;
             assert_eq!(&r[normal], "");
@@ -253,28 +232,17 @@ fn simulate_point_feet_tip_at_the_first_two_foot_sample() {
             .starts_with(&format!("t = {t0:.3} s"))
     );
     // The checking reader takes the file back (`tripod plot` loads the run).
-    let o = tripod(&dir, &["plot", "point"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    ok(&dir, &["plot", "point"]);
 }
 
 #[test]
 fn default_config_csv_has_no_stability_columns() {
     let dir = tempdir("stab-sim-default");
-    let o = tripod(
+    let o = ok(
         &dir,
-        &[
-            "simulate",
-            "--no-plots",
-            "--rate",
-            "50",
-            "-o",
-            "r",
-            "--format",
-            "json",
-        ],
+        &argv(&["simulate"], "--no-plots --rate 50 -o r --format json"),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let (h, _) = super::read_csv(&dir.join("r/simulation.csv"));
+    let (h, _) = read_csv(&dir.join("r/simulation.csv"));
     assert!(!h.iter().any(|c| c == "falls" || c.ends_with("_normal_N")));
     let v = json(&o);
     assert!(v.get("stability").is_none() && v.get("warnings").is_none());
@@ -296,29 +264,20 @@ fn floor_stands_exactly_when_the_cg_projects_inside_the_support() {
         "model = \"point\"\nholding_force = 0.0\nmu = 0.5",
         floor,
     );
-    let run = |cfg: &Path, out: &str| {
-        let o = tripod(
+    let run = |cfg: &str, out: &str| {
+        ok(
             &dir,
-            &[
-                "simulate",
-                cfg.to_str().unwrap(),
-                "--no-plots",
-                "--rate",
-                "100",
-                "-o",
-                out,
-                "--allow-falls",
-            ],
+            &argv(
+                &["simulate", cfg, "-o", out],
+                "--no-plots --rate 100 --allow-falls",
+            ),
         );
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        super::read_csv(&dir.join(out).join("simulation.csv"))
+        read_csv(&dir.join(out).join("simulation.csv"))
     };
     // The CG's distance from the support line of each row.
     let distance = |h: &[String], r: &csv::StringRecord| {
-        let f = |name: &str| -> f64 { r[super::col(h, name)].parse().unwrap() };
-        let sup: Vec<usize> = (1..=3)
-            .filter(|l| &r[super::col(h, &format!("leg{l}_phase"))] == "support")
-            .collect();
+        let f = |name: &str| -> f64 { r[col(h, name)].parse().unwrap() };
+        let sup: Vec<usize> = (1..=3).filter(|&l| support(h, r, l)).collect();
         assert_eq!(sup.len(), 2);
         let (a, b) = (sup[0], sup[1]);
         let (ax, ay) = (
@@ -333,13 +292,11 @@ fn floor_stands_exactly_when_the_cg_projects_inside_the_support() {
         (cx * uy - cy * ux).abs() / ux.hypot(uy)
     };
     let (h, rows) = run(&p, "point");
-    let falls = super::col(&h, "falls");
-    assert!(rows.iter().all(|r| &r[falls] == "1"));
+    let falls_col = col(&h, "falls");
+    assert!(rows.iter().all(|r| &r[falls_col] == "1"));
     // The one line of the first sample: moment required W d (the motion's
     // accelerations at the CG's height add well under 1 %).
-    let o = tripod(&dir, &["check", p.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
-    let err = stderr(&o);
+    let err = stderr(&exits(&dir, 4, &["check", &p]));
     let m: f64 = err
         .split("moment required ")
         .nth(1)
@@ -358,15 +315,15 @@ fn floor_stands_exactly_when_the_cg_projects_inside_the_support() {
     let cup = format!("model = \"suction-cup\"\nradius = {r}\nholding_force = 1e-6\nmu = 0.5");
     let p = variant(&dir, "discs.toml", &cup, floor);
     let (h, rows) = run(&p, "discs");
-    let falls = super::col(&h, "falls");
+    let falls_col = col(&h, "falls");
     let (mut stand, mut fall) = (0, 0);
     for row in &rows {
         let d = distance(&h, row);
         if d < r * 0.99 {
-            assert_eq!(&row[falls], "0", "d = {d}");
+            assert_eq!(&row[falls_col], "0", "d = {d}");
             stand += 1;
         } else if d > r * 1.01 {
-            assert_eq!(&row[falls], "1", "d = {d}");
+            assert_eq!(&row[falls_col], "1", "d = {d}");
             fall += 1;
         }
     }
@@ -380,8 +337,7 @@ fn allow_falls_takes_no_value() {
         &["simulate", "--allow-falls=yes"][..],
         &["simulate", "--allow-falls", "--allow-falls", "--no-plots"][..],
     ] {
-        let o = tripod(&dir, args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let o = exits(&dir, 2, args);
         assert!(!stderr(&o).contains("panicked"));
     }
 }
@@ -392,32 +348,23 @@ fn allow_falls_takes_no_value() {
 #[test]
 fn sweep_carries_the_stability_results() {
     let dir = tempdir("stab-sweep");
-    let cfg =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-cups-vacuum.toml");
-    let o = tripod(
+    let cfg = config("hazra-hui-cups-vacuum.toml");
+    let o = ok(
         &dir,
-        &[
-            "sweep",
-            cfg.to_str().unwrap(),
-            "--rate",
-            "20",
-            "--set",
-            "legs[*].contact.radius=0.006,0.007",
-            "-o",
-            "s.csv",
-        ],
+        &argv(
+            &["sweep", &cfg],
+            "--rate 20 --set legs[*].contact.radius=0.006,0.007 -o s.csv",
+        ),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(
-        stdout(&o).contains("stays on the wall (no falling sample) in 1 of 2 combinations; the first in the grid: legs[*].contact.radius = 0.007"),
-        "{}",
-        stdout(&o)
+    has(
+        &stdout(&o),
+        "stays on the wall (no falling sample) in 1 of 2 combinations; the first in the grid: legs[*].contact.radius = 0.007",
     );
-    let (h, rows) = super::read_csv(&dir.join("s.csv"));
+    let (h, rows) = read_csv(&dir.join("s.csv"));
     let (f, s, hold) = (
-        super::col(&h, "falling_samples"),
-        super::col(&h, "min_safety_factor"),
-        super::col(&h, "leg1_smallest_holding_N"),
+        col(&h, "falling_samples"),
+        col(&h, "min_safety_factor"),
+        col(&h, "leg1_smallest_holding_N"),
     );
     assert_ne!(&rows[0][f], "0");
     assert_eq!(&rows[1][f], "0");
@@ -429,45 +376,28 @@ fn sweep_carries_the_stability_results() {
     let need: f64 = rows[1][hold].parse().unwrap();
     assert!(need < held && need > 0.5 * held, "{need} {held}");
     // A swept key that is not in the config names it.
-    let o = tripod(
+    let o = exits(
         &dir,
-        &[
-            "sweep",
-            cfg.to_str().unwrap(),
-            "--set",
-            "legs[*].contact.radiu=0.01",
-            "-o",
-            "t.csv",
-        ],
+        2,
+        &argv(
+            &["sweep", &cfg],
+            "--set legs[*].contact.radiu=0.01 -o t.csv",
+        ),
     );
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("legs[*].contact.radiu"),
-        "{}",
-        stderr(&o)
-    );
+    has(&stderr(&o), "legs[*].contact.radiu");
 }
 
 /// The paper gait with foot reactions warns (stderr and JSON), once.
 #[test]
 fn paper_mode_with_reactions_warns() {
     let dir = tempdir("stab-paper-warn");
-    let o = tripod(
+    let o = ok(
         &dir,
-        &[
-            "simulate",
-            "--mode",
-            "paper",
-            "--no-plots",
-            "--rate",
-            "10",
-            "-o",
-            "r",
-            "--format",
-            "json",
-        ],
+        &argv(
+            &["simulate"],
+            "--mode paper --no-plots --rate 10 -o r --format json",
+        ),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let err = stderr(&o);
     assert_eq!(
         err.matches("warning: gait mode paper with").count(),
@@ -483,18 +413,13 @@ fn paper_mode_with_reactions_warns() {
     );
     // check: a config in paper mode with reactions (the paper reading's
     // file with its reactions switched back on).
-    let text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-paper-reading.toml"),
-    )
-    .unwrap();
-    let p = dir.join("paper.toml");
-    std::fs::write(
-        &p,
-        text.replace("foot_reactions = \"none\"", "foot_reactions = \"min-norm\""),
-    )
-    .unwrap();
-    let o = tripod(&dir, &["check", p.to_str().unwrap(), "--format", "json"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = read(config("hazra-hui-paper-reading.toml"));
+    let p = write(
+        &dir,
+        "paper.toml",
+        &text.replace("foot_reactions = \"none\"", "foot_reactions = \"min-norm\""),
+    );
+    let o = ok(&dir, &["check", &p, "--format", "json"]);
     assert!(
         json(&o)["warnings"][0]
             .as_str()
@@ -502,22 +427,13 @@ fn paper_mode_with_reactions_warns() {
             .contains("gait mode paper")
     );
     assert!(stderr(&o).contains("warning: gait mode paper"));
-    let o = tripod(
+    let o = ok(
         &dir,
-        &[
-            "simulate",
-            "--mode",
-            "paper",
-            "--reactions",
-            "none",
-            "--no-plots",
-            "--rate",
-            "10",
-            "-o",
-            "n",
-        ],
+        &argv(
+            &["simulate"],
+            "--mode paper --reactions none --no-plots --rate 10 -o n",
+        ),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!stderr(&o).contains("warning"));
 }
 
@@ -525,35 +441,24 @@ fn paper_mode_with_reactions_warns() {
 #[test]
 fn the_stability_picture_only_with_contacts() {
     let dir = tempdir("stab-picture");
-    let c = cups_config();
-    let o = tripod(
+    ok(
         &dir,
-        &[
-            "simulate",
-            c.to_str().unwrap(),
-            "--rate",
-            "20",
-            "-o",
-            "cups",
-        ],
+        &["simulate", &cups_config(), "--rate", "20", "-o", "cups"],
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let png = std::fs::read(dir.join("cups/stability.png")).unwrap();
     assert!(png.starts_with(b"\x89PNG"));
-    let svg = std::fs::read_to_string(dir.join("cups/stability.svg")).unwrap();
+    let svg = read(dir.join("cups/stability.svg"));
     assert!(svg.contains("Foot 3: tilt margin"));
-    let html = std::fs::read_to_string(dir.join("cups/report.html")).unwrap();
+    let html = read(dir.join("cups/report.html"));
     assert!(html.contains("Does it stay on the wall?"));
     // `tripod plot` draws it again from the folder.
     std::fs::remove_file(dir.join("cups/stability.png")).unwrap();
-    let o = tripod(&dir, &["plot", "cups"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    ok(&dir, &["plot", "cups"]);
     assert!(dir.join("cups/stability.png").exists());
     // The default robot into the same folder: the stale picture goes.
-    let o = tripod(&dir, &["simulate", "--rate", "20", "-o", "cups"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    ok(&dir, &["simulate", "--rate", "20", "-o", "cups"]);
     assert!(!dir.join("cups/stability.png").exists());
-    let html = std::fs::read_to_string(dir.join("cups/report.html")).unwrap();
+    let html = read(dir.join("cups/report.html"));
     assert!(!html.contains("Does it stay on the wall?"));
 }
 
@@ -569,57 +474,36 @@ fn the_stability_picture_only_with_contacts() {
 #[test]
 fn min_torque_objective_shares_the_in_plane_forces_like_the_torques_do() {
     let dir = tempdir("stab-min-torque");
-    let pad = "model = \"pad\"\nholding_force = 1000.0\nmu = 5.0\nmoment_capacity = 100.0\ntwist_capacity = 0.0";
-    let base = variant(&dir, "pads.toml", pad, "gravity = [0.0, -9.81, 0.0]");
-    let text = std::fs::read_to_string(&base).unwrap();
-    assert_eq!(text.matches("foot_reactions = \"min-norm\"").count(), 1);
+    let pad = format!("{PAD}\ntwist_capacity = 0.0");
+    let base = variant(&dir, "pads.toml", &pad, WALL);
+    let text = read(&base);
     assert_eq!(text.matches("objective = \"min-norm\"").count(), 1);
-    let text = text.replace(
+    let text = replace_once(
+        &text,
         "foot_reactions = \"min-norm\"",
         "foot_reactions = \"min-torque\"",
     );
     let mut gap = [0.0f64; 2];
     for (k, objective) in ["min-torque", "min-norm"].into_iter().enumerate() {
-        let cfg = dir.join(format!("{objective}.toml"));
-        std::fs::write(
-            &cfg,
-            text.replace(
+        let cfg = write(
+            &dir,
+            &format!("{objective}.toml"),
+            &text.replace(
                 "objective = \"min-norm\"",
                 &format!("objective = \"{objective}\""),
             ),
-        )
-        .unwrap();
-        let o = tripod(
-            &dir,
-            &[
-                "simulate",
-                cfg.to_str().unwrap(),
-                "--no-plots",
-                "--rate",
-                "100",
-                "-o",
-                objective,
-            ],
         );
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        let (h, rows) = super::read_csv(&dir.join(objective).join("simulation.csv"));
-        let mut support = 0;
-        for r in &rows {
-            for leg in 1..=3 {
-                let v = |name: &str| -> f64 {
-                    r[super::col(&h, &format!("leg{leg}_{name}"))]
-                        .parse()
-                        .unwrap()
-                };
-                if &r[super::col(&h, &format!("leg{leg}_phase"))] != "support" {
-                    continue;
-                }
-                support += 1;
-                let planar = v("force_x_N").hypot(v("force_y_N"));
-                gap[k] = gap[k].max((v("tangential_N") - planar).abs());
-            }
-        }
-        assert!(support > 1000, "{support} support samples");
+        ok(
+            &dir,
+            &argv(
+                &["simulate", &cfg, "-o", objective],
+                "--no-plots --rate 100",
+            ),
+        );
+        let (h, rows) = read_csv(&dir.join(objective).join("simulation.csv"));
+        let (support_samples, largest) = tangential_gap(&h, &rows);
+        assert!(support_samples > 1000, "{support_samples} support samples");
+        gap[k] = largest;
     }
     assert!(
         gap[0] < 1e-9,
@@ -636,11 +520,8 @@ fn min_torque_objective_shares_the_in_plane_forces_like_the_torques_do() {
 #[test]
 fn min_torque_objective_on_a_turning_trunk() {
     let dir = tempdir("stab-min-torque-arc");
-    let text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/hazra-hui-arc90.toml"),
-    )
-    .unwrap();
-    let pad = "[legs.contact]\nmodel = \"pad\"\nholding_force = 1000.0\nmu = 5.0\nmoment_capacity = 100.0\ntwist_capacity = 0.0\n\n";
+    let text = read(config("hazra-hui-arc90.toml"));
+    let pad = format!("[legs.contact]\n{PAD}\ntwist_capacity = 0.0\n\n");
     let mut parts: Vec<&str> = text.split("[[legs]]\n").collect();
     assert_eq!(parts.len(), 4);
     let last = parts
@@ -651,52 +532,32 @@ fn min_torque_objective_on_a_turning_trunk() {
     for p in &parts[1..] {
         out += "[[legs]]\n";
         out += p;
-        out += pad;
+        out += &pad;
     }
     out += "[[legs]]\n";
     out += &last;
-    assert_eq!(out.matches("foot_reactions = \"min-norm\"").count(), 1);
-    let out = out.replace(
+    let out = replace_once(
+        &out,
         "foot_reactions = \"min-norm\"",
         "foot_reactions = \"min-torque\"",
     ) + "\n[surface]\nobjective = \"min-torque\"\n";
-    let cfg = dir.join("arc-pads.toml");
-    std::fs::write(&cfg, out).unwrap();
-    let o = tripod(
+    let cfg = write(&dir, "arc-pads.toml", &out);
+    ok(
         &dir,
-        &[
-            "simulate",
-            cfg.to_str().unwrap(),
-            "--no-plots",
-            "--rate",
-            "100",
-            "--cycles",
-            "3",
-            "-o",
-            "run",
-        ],
+        &argv(
+            &["simulate", &cfg],
+            "--no-plots --rate 100 --cycles 3 -o run",
+        ),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let (h, rows) = super::read_csv(&dir.join("run/simulation.csv"));
-    let heading = super::col(&h, "heading_rad");
-    let (mut gap, mut turned, mut support) = (0.0f64, 0.0f64, 0);
-    for r in &rows {
-        turned = turned.max(r[heading].parse::<f64>().unwrap().abs());
-        for leg in 1..=3 {
-            let v = |name: &str| -> f64 {
-                r[super::col(&h, &format!("leg{leg}_{name}"))]
-                    .parse()
-                    .unwrap()
-            };
-            if &r[super::col(&h, &format!("leg{leg}_phase"))] != "support" {
-                continue;
-            }
-            support += 1;
-            gap = gap.max((v("tangential_N") - v("force_x_N").hypot(v("force_y_N"))).abs());
-        }
-    }
+    let (h, rows) = read_csv(&dir.join("run/simulation.csv"));
+    let heading = col(&h, "heading_rad");
+    let turned = rows
+        .iter()
+        .map(|r| r[heading].parse::<f64>().unwrap().abs())
+        .fold(0.0f64, f64::max);
+    let (support_samples, gap) = tangential_gap(&h, &rows);
     assert!(turned > 0.4, "the trunk turned {turned} rad");
-    assert!(support > 1000, "{support} support samples");
+    assert!(support_samples > 1000, "{support_samples} support samples");
     assert!(gap < 1e-9, "|tangential - planar| up to {gap} N");
 }
 
@@ -708,41 +569,15 @@ fn min_torque_objective_on_a_turning_trunk() {
 #[test]
 fn point_feet_with_a_load_transfer_tip_when_the_third_foot_lifts() {
     let dir = tempdir("stab-point-transfer");
-    let p = variant(
-        &dir,
-        "point.toml",
-        "model = \"point\"\nholding_force = 50.0\nmu = 0.5",
-        "gravity = [0.0, -9.81, 0.0]",
+    let p = variant(&dir, "point.toml", POINT_50, WALL);
+    let text = replace_once(&read(&p), "[gait]\n", "[gait]\ntransfer_time = 0.2\n");
+    std::fs::write(&p, text).unwrap();
+    let err = falls(&dir, &["check", &p]);
+    has(
+        &err,
+        "t = 0.200 s, stage 1: falls by tip about the support line (feet on the surface: 2 3)",
     );
-    let text = std::fs::read_to_string(&p).unwrap();
-    assert_eq!(text.matches("[gait]\n").count(), 1);
-    std::fs::write(
-        &p,
-        text.replacen("[gait]\n", "[gait]\ntransfer_time = 0.2\n", 1),
-    )
-    .unwrap();
-    let o = tripod(&dir, &["check", p.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
-    let err = stderr(&o);
-    assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(
-        err.contains(
-            "t = 0.200 s, stage 1: falls by tip about the support line (feet on the surface: 2 3)"
-        ),
-        "{err}"
-    );
-    let o = tripod(
-        &dir,
-        &[
-            "check",
-            p.to_str().unwrap(),
-            "--allow-falls",
-            "--format",
-            "json",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let s = &json(&o)["stability"];
+    let s = stability(&dir, &["check", &p, "--allow-falls"]);
     for (k, t) in [(0, "t = 0.200 s"), (1, "t = 2.200 s"), (2, "t = 4.200 s")] {
         let fall = s["stages"][k]["fall"].as_str().unwrap();
         assert!(
@@ -773,18 +608,8 @@ fn point_feet_with_a_load_transfer_tip_when_the_third_foot_lifts() {
 #[test]
 fn each_foot_alone_holds_with_its_smallest_holding_force() {
     let dir = tempdir("stab-alone");
-    let base = std::fs::read_to_string(cups_config()).unwrap();
-    let o = tripod(
-        &dir,
-        &[
-            "report",
-            cups_config().to_str().unwrap(),
-            "--format",
-            "json",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let s = &json(&o)["stability"];
+    let base = read(cups_config());
+    let s = stability(&dir, &["report", &cups_config()]);
     let with = |i: usize, f: f64| {
         let mut parts: Vec<&str> = base.split("holding_force = 20.0").collect();
         assert_eq!(parts.len(), 4);
@@ -800,9 +625,8 @@ fn each_foot_alone_holds_with_its_smallest_holding_force() {
                 text.push_str(&format!("holding_force = {v}"));
             }
         }
-        let p = dir.join(format!("alone-{i}-{f:e}.toml"));
-        std::fs::write(&p, text).unwrap();
-        tripod(&dir, &["check", p.to_str().unwrap()]).status.code()
+        let p = write(&dir, &format!("alone-{i}-{f:e}.toml"), &text);
+        tripod(&dir, &["check", &p]).status.code()
     };
     let mut positive = 0;
     for i in 0..3 {
@@ -829,20 +653,14 @@ fn each_foot_alone_holds_with_its_smallest_holding_force() {
 #[test]
 fn the_stability_picture_marks_the_falls() {
     let dir = tempdir("stab-picture-falls");
-    let p = variant(
-        &dir,
-        "point.toml",
-        "model = \"point\"\nholding_force = 50.0\nmu = 0.5",
-        "gravity = [0.0, -9.81, 0.0]",
-    );
-    for (cfg, out, falls) in [(p.clone(), "point", true), (cups_config(), "cups", false)] {
-        let mut args = vec!["simulate", cfg.to_str().unwrap(), "--rate", "20", "-o", out];
+    let p = variant(&dir, "point.toml", POINT_50, WALL);
+    for (cfg, out, falls) in [(p, "point", true), (cups_config(), "cups", false)] {
+        let mut args = vec!["simulate", &cfg, "--rate", "20", "-o", out];
         if falls {
             args.push("--allow-falls");
         }
-        let o = tripod(&dir, &args);
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        let svg = std::fs::read_to_string(dir.join(out).join("stability.svg")).unwrap();
+        ok(&dir, &args);
+        let svg = read(dir.join(out).join("stability.svg"));
         assert_eq!(
             svg.contains("the robot falls (no admissible wrench)"),
             falls,
@@ -857,30 +675,37 @@ fn the_stability_picture_marks_the_falls() {
 #[test]
 fn the_per_sample_json_is_the_csvs_stability_group() {
     let dir = tempdir("stab-jsonl");
-    let o = tripod(
+    ok(
         &dir,
-        &[
-            "simulate",
-            cups_config().to_str().unwrap(),
-            "--no-plots",
-            "--rate",
-            "20",
-            "-o",
-            "cups",
-        ],
+        &argv(
+            &["simulate", &cups_config()],
+            "--no-plots --rate 20 -o cups",
+        ),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let (h, rows) = super::read_csv(&dir.join("cups/simulation.csv"));
-    let text = std::fs::read_to_string(dir.join("cups/stability.jsonl")).unwrap();
+    let (h, rows) = read_csv(&dir.join("cups/simulation.csv"));
+    let text = read(dir.join("cups/stability.jsonl"));
     let lines: Vec<serde_json::Value> = text
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
     assert_eq!(lines.len(), rows.len());
     let field = |r: &csv::StringRecord, name: &str| -> Option<f64> {
-        let v = &r[super::col(&h, name)];
+        let v = &r[col(&h, name)];
         (!v.is_empty()).then(|| v.parse().unwrap())
     };
+    let leg_columns = [
+        "normal_N",
+        "tangential_N",
+        "tilt_Nm",
+        "twist_Nm",
+        "holding_N",
+        "slip_margin_N",
+        "tilt_margin_Nm",
+        "hip_axial_N",
+        "hip_bending_Nm",
+        "knee_axial_N",
+        "knee_bending_Nm",
+    ];
     for (r, j) in rows.iter().zip(&lines) {
         assert_eq!(j["t_s"].as_f64(), field(r, "t_s"));
         assert_eq!(j["falls"].as_bool(), Some(false));
@@ -889,69 +714,25 @@ fn the_per_sample_json_is_the_csvs_stability_group() {
         for l in 0..3 {
             let leg = &j["legs"][l];
             assert_eq!(leg["leg"], l + 1);
-            for name in [
-                "normal_N",
-                "tangential_N",
-                "tilt_Nm",
-                "twist_Nm",
-                "holding_N",
-                "slip_margin_N",
-                "tilt_margin_Nm",
-                "hip_axial_N",
-                "hip_bending_Nm",
-                "knee_axial_N",
-                "knee_bending_Nm",
-            ] {
+            for name in leg_columns {
                 assert_eq!(
                     leg[name].as_f64(),
                     field(r, &format!("leg{}_{name}", l + 1)),
                     "{name}"
                 );
             }
-            assert_eq!(
-                leg["support"].as_bool(),
-                Some(&r[super::col(&h, &format!("leg{}_phase", l + 1))] == "support")
-            );
+            assert_eq!(leg["support"].as_bool(), Some(support(&h, r, l + 1)));
         }
     }
     // Point feet: a fall ends the run and writes neither file; with
     // --allow-falls the falling samples have no legs.
-    let p = variant(
-        &dir,
-        "point.toml",
-        "model = \"point\"\nmu = 0.5",
-        "gravity = [0.0, -9.81, 0.0]",
-    );
-    let o = tripod(
-        &dir,
-        &[
-            "simulate",
-            p.to_str().unwrap(),
-            "--no-plots",
-            "--rate",
-            "20",
-            "-o",
-            "point",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let p = variant(&dir, "point.toml", POINT, WALL);
+    let run = argv(&["simulate", &p], "--no-plots --rate 20 -o point");
+    exits(&dir, 4, &run);
     assert!(!dir.join("point/stability.jsonl").exists());
     assert!(!dir.join("point/simulation.csv").exists());
-    let o = tripod(
-        &dir,
-        &[
-            "simulate",
-            p.to_str().unwrap(),
-            "--no-plots",
-            "--rate",
-            "20",
-            "-o",
-            "point",
-            "--allow-falls",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let text = std::fs::read_to_string(dir.join("point/stability.jsonl")).unwrap();
+    ok(&dir, &[&run[..], &["--allow-falls"]].concat());
+    let text = read(dir.join("point/stability.jsonl"));
     let mut falls = 0;
     for l in text.lines() {
         let j: serde_json::Value = serde_json::from_str(l).unwrap();
@@ -966,11 +747,10 @@ fn the_per_sample_json_is_the_csvs_stability_group() {
     );
     // A later run without contacts into the same folder takes it away
     // with the rest of the earlier run.
-    let o = tripod(
+    ok(
         &dir,
         &["simulate", "--no-plots", "--rate", "20", "-o", "point"],
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(dir.join("point/simulation.csv").exists());
     assert!(!dir.join("point/stability.jsonl").exists());
 }
@@ -984,36 +764,13 @@ fn check_and_simulate_agree_on_the_smallest_safety_factor() {
     let dir = tempdir("stab-check-sim");
     let cfg = cups_config();
     for rate in ["1000", "100"] {
-        let o = tripod(
-            &dir,
-            &[
-                "check",
-                cfg.to_str().unwrap(),
-                "--rate",
-                rate,
-                "--format",
-                "json",
-            ],
-        );
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        let c = json(&o)["stability"].clone();
+        let c = stability(&dir, &["check", &cfg, "--rate", rate]);
         let out = dir.join(format!("run-{rate}"));
-        let o = tripod(
+        let out = out.to_str().unwrap();
+        let s = stability(
             &dir,
-            &[
-                "simulate",
-                cfg.to_str().unwrap(),
-                "--rate",
-                rate,
-                "--no-plots",
-                "--format",
-                "json",
-                "--out",
-                out.to_str().unwrap(),
-            ],
+            &["simulate", &cfg, "--rate", rate, "--no-plots", "--out", out],
         );
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        let s = json(&o)["stability"].clone();
         assert_eq!(c["samples"], s["samples"], "rate {rate}");
         let (cv, ct) = (
             c["min_safety_factor"].as_f64().unwrap(),

@@ -5,19 +5,13 @@ use super::*;
 #[test]
 fn sweep_writes_one_row_per_combination_matching_single_runs() {
     let dir = tempdir("sweep");
-    let o = tripod(
+    let o = ok(
         &dir,
-        &[
-            "sweep",
-            "--set",
-            "link2.length=0.05:0.07:3",
-            "--set",
-            "trunk.mass=0.1,0.2",
-            "-o",
-            "s/sweep.csv",
-        ],
+        &argv(
+            &["sweep"],
+            "--set link2.length=0.05:0.07:3 --set trunk.mass=0.1,0.2 -o s/sweep.csv",
+        ),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
         out.contains("6 combination(s)") && out.contains("wrote s/sweep.csv"),
@@ -55,8 +49,7 @@ fn sweep_writes_one_row_per_combination_matching_single_runs() {
         assert!(r[reason].is_empty());
     }
     // The paper robot's row equals a single run at the sweep's rate.
-    let o = tripod(&dir, &["report", "--rate", "100", "--format", "json"]);
-    let rep = json(&o);
+    let rep = json(&ok(&dir, &["report", "--rate", "100", "--format", "json"]));
     let row = &rows[2];
     let mut worst1: f64 = 0.0;
     for k in 0..6 {
@@ -97,19 +90,13 @@ fn sweep_writes_one_row_per_combination_matching_single_runs() {
 #[test]
 fn sweep_rows_name_why_a_combination_is_infeasible_and_array_keys_work() {
     let dir = tempdir("sweep-bad");
-    let o = tripod(
+    ok(
         &dir,
-        &[
-            "sweep",
-            "--set",
-            "gait.cycle_time=-1,1e12,6",
-            "--set",
-            "legs[3].foot[2]=-0.11,-0.5",
-            "--rate",
-            "10",
-        ],
+        &argv(
+            &["sweep"],
+            "--set gait.cycle_time=-1,1e12,6 --set legs[3].foot[2]=-0.11,-0.5 --rate 10",
+        ),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let (header, rows) = read_csv(&dir.join("results/sweep.csv"));
     assert_eq!(&header[..2], ["gait.cycle_time", "legs[3].foot[2]"]);
     let reasons: Vec<&str> = rows.iter().map(|r| r.get(3).unwrap()).collect();
@@ -131,99 +118,47 @@ fn sweep_rows_name_why_a_combination_is_infeasible_and_array_keys_work() {
 #[test]
 fn bad_sweeps_fail_before_writing_and_keep_the_old_csv() {
     let dir = tempdir("sweep-keep");
-    let o = tripod(
+    ok(
         &dir,
-        &["sweep", "--set", "trunk.mass=0.1,0.2", "--rate", "10"],
+        &argv(&["sweep"], "--set trunk.mass=0.1,0.2 --rate 10"),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     let good = std::fs::read(dir.join("results/sweep.csv")).unwrap();
-    let text = std::fs::read_to_string(paper_config())
-        .unwrap()
-        .replace("side = 0.12", "side = nan");
-    std::fs::write(dir.join("nan.toml"), text).unwrap();
-    for (args, code, needle) in [
-        (
-            &["sweep", "--set", "trunk.lenght=1:2:3"][..],
-            2,
-            "unknown field `lenght`",
-        ),
-        (
-            &["sweep", "--set", "gait.mode=1,2"][..],
-            2,
-            "`gait.mode` is a string, not a number",
-        ),
-        (
-            &["sweep", "--set", "legs[4].foot[1]=1"][..],
-            2,
-            "the array has 3 elements",
-        ),
-        (
-            &["sweep", "--set", "trunk.mass=nan:1:3"][..],
-            2,
-            "not finite",
-        ),
-        (
-            &["sweep", "--set", "trunk.mass=1:2"][..],
-            2,
-            "START:STOP:STEPS",
-        ),
-        (
-            &["sweep", "--set", "trunk.mass=1,2", "--set", "trunk.mass=3"][..],
-            2,
-            "set twice",
-        ),
-        (
-            &[
-                "sweep",
-                "--set",
-                "trunk.mass=1:2:1000",
-                "--set",
-                "trunk.side=1:2:1000",
-            ][..],
-            2,
-            "100000",
-        ),
-        (
-            &["sweep", "--set", "trunk.mass=1:2:1000", "--rate", "100000"][..],
-            2,
-            "samples",
-        ),
-        (
-            &["sweep", "--set", "trunk.mass=1,2", "--rate", "0"][..],
-            2,
-            "--rate",
-        ),
-        (
-            &["sweep", "nan.toml", "--set", "trunk.mass=1,2"][..],
-            3,
-            "trunk.side = NaN",
-        ),
-        (
-            &[
-                "sweep",
-                "--set",
-                "trunk.mass=1,2",
-                "-o",
-                "results/sweep.csv/x",
-            ][..],
-            5,
-            "cannot write",
-        ),
-    ] {
-        let o = tripod(&dir, args);
-        assert_eq!(o.status.code(), Some(code), "{args:?}: {}", stderr(&o));
-        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
-        assert_eq!(stderr(&o).trim_end().lines().count(), 1, "{}", stderr(&o));
+    paper_with(&dir, "nan.toml", "side = 0.12", "side = nan");
+    // Each fails before it writes: the CSV of the run before stays.
+    let refused = |code: i32, flags: &str, needle: &str| {
+        fails(&dir, code, &argv(&["sweep"], flags), needle);
         assert_eq!(
             std::fs::read(dir.join("results/sweep.csv")).unwrap(),
             good,
-            "{args:?}"
+            "{flags}"
         );
+    };
+    for (flags, needle) in [
+        ("--set trunk.lenght=1:2:3", "unknown field `lenght`"),
+        (
+            "--set gait.mode=1,2",
+            "`gait.mode` is a string, not a number",
+        ),
+        ("--set legs[4].foot[1]=1", "the array has 3 elements"),
+        ("--set trunk.mass=nan:1:3", "not finite"),
+        ("--set trunk.mass=1:2", "START:STOP:STEPS"),
+        ("--set trunk.mass=1,2 --set trunk.mass=3", "set twice"),
+        (
+            "--set trunk.mass=1:2:1000 --set trunk.side=1:2:1000",
+            "100000",
+        ),
+        ("--set trunk.mass=1:2:1000 --rate 100000", "samples"),
+        ("--set trunk.mass=1,2 --rate 0", "--rate"),
+    ] {
+        refused(2, flags, needle);
     }
-    let left: Vec<_> = std::fs::read_dir(dir.join("results"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    refused(3, "nan.toml --set trunk.mass=1,2", "trunk.side = NaN");
+    refused(
+        5,
+        "--set trunk.mass=1,2 -o results/sweep.csv/x",
+        "cannot write",
+    );
+    let left = names(&dir.join("results"));
     assert_eq!(left.len(), 1, "no temporary files: {left:?}");
 }
 
@@ -232,23 +167,17 @@ fn sweep_summary_names_an_optimum_on_the_edge_and_its_effect_against_the_base() 
     let dir = tempdir("sweepedge");
     // The peak hip torque grows with L2 from 0.0575 m (docs/cli.md): the
     // optimum is the first value, on the edge of the grid.
-    let o = tripod(
-        &dir,
-        &[
-            "sweep",
-            "--set",
-            "link2.length=0.0575,0.06,0.07",
-            "--rate",
-            "50",
-            "-o",
-            "s.csv",
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = stdout(&o);
-    assert!(
-        out.contains("on the edge of the grid (link2.length = 0.0575 is the first value swept)"),
-        "{out}"
+    let sweep = |values: &str, out: &str| {
+        let set = format!("link2.length={values}");
+        stdout(&ok(
+            &dir,
+            &["sweep", "--set", &set, "--rate", "50", "-o", out],
+        ))
+    };
+    let out = sweep("0.0575,0.06,0.07", "s.csv");
+    has(
+        &out,
+        "on the edge of the grid (link2.length = 0.0575 is the first value swept)",
     );
     // The effect against the base design: the row at the paper's 0.06 m is
     // the config as given.
@@ -264,25 +193,9 @@ fn sweep_summary_names_an_optimum_on_the_edge_and_its_effect_against_the_base() 
     assert!(v[0] < v[1], "{v:?}");
     // Below 0.0575 m the combinations are infeasible: the optimum is then
     // inside the grid, and no edge is named.
-    let o = tripod(
-        &dir,
-        &[
-            "sweep",
-            "--set",
-            "link2.length=0.05,0.0575,0.06",
-            "--rate",
-            "50",
-            "-o",
-            "s2.csv",
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(!stdout(&o).contains("edge of the grid"), "{}", stdout(&o));
-    assert!(
-        stdout(&o).contains("against the base design"),
-        "{}",
-        stdout(&o)
-    );
+    let out = sweep("0.05,0.0575,0.06", "s2.csv");
+    assert!(!out.contains("edge of the grid"), "{out}");
+    has(&out, "against the base design");
 }
 
 /// Issue 16: the sample cap counts what a run takes, `rate x cycles x
@@ -291,28 +204,17 @@ fn sweep_summary_names_an_optimum_on_the_edge_and_its_effect_against_the_base() 
 #[test]
 fn the_sweep_sample_cap_counts_as_the_docs_say() {
     let dir = tempdir("sweepcap");
-    let o = tripod(
+    let o = exits(
         &dir,
-        &[
-            "sweep",
-            "--set",
-            "trunk.mass=0.1:0.2:80000",
-            "--rate",
-            "1000",
-            "-o",
-            "x.csv",
-        ],
+        2,
+        &argv(
+            &["sweep"],
+            "--set trunk.mass=0.1:0.2:80000 --rate 1000 -o x.csv",
+        ),
     );
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     // 80000 x 6001 = 480080000 samples, as the message says.
-    assert!(
-        stderr(&o).contains("are 480080000 samples"),
-        "{}",
-        stderr(&o)
-    );
-    let docs =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/cli.md"))
-            .unwrap();
+    has(&stderr(&o), "are 480080000 samples");
+    let docs = read(repo("docs/cli.md"));
     assert!(
         docs.contains("`rate x cycles x gait.cycle_time + 1`"),
         "docs/cli.md states the count"

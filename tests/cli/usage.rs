@@ -15,8 +15,7 @@ fn every_command_has_help() {
         &["export"],
         &["export", "urdf"],
     ] {
-        let o = tripod(&dir, &[cmd, &["--help"]].concat());
-        assert!(o.status.success());
+        let o = ok(&dir, &[cmd, &["--help"]].concat());
         assert!(stdout(&o).contains("Usage: tripod"), "{cmd:?}");
     }
 }
@@ -24,18 +23,9 @@ fn every_command_has_help() {
 #[test]
 fn a_bad_config_fails_with_exit_3_and_names_the_file_line_and_key() {
     let dir = tempdir("bad");
-    let text = std::fs::read_to_string(paper_config())
-        .unwrap()
-        .replace("length = 0.04", "lenght = 0.04");
-    std::fs::write(dir.join("bad.toml"), text).unwrap();
-    let o = tripod(&dir, &["check", "bad.toml"]);
-    assert_eq!(o.status.code(), Some(3));
-    let e = stderr(&o);
-    assert!(
-        e.starts_with("error: bad.toml:") && e.contains("lenght"),
-        "{e}"
-    );
-    assert_eq!(e.trim_end().lines().count(), 1, "one line: {e}");
+    paper_with(&dir, "bad.toml", "length = 0.04", "lenght = 0.04");
+    let e = fails(&dir, 3, &["check", "bad.toml"], "lenght");
+    assert!(e.starts_with("error: bad.toml:"), "{e}");
 }
 
 #[test]
@@ -55,17 +45,16 @@ fn bad_arguments_fail_cleanly() {
             "missing.toml: cannot read",
         ),
     ] {
-        let o = tripod(&dir, args);
-        assert_eq!(o.status.code(), Some(code), "{args:?}: {}", stderr(&o));
-        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
-        assert!(!stderr(&o).contains("panicked"), "{args:?}");
+        let e = stderr(&exits(&dir, code, args));
+        assert!(e.contains(needle), "{args:?}: {e}");
+        assert!(!e.contains("panicked"), "{args:?}");
     }
 }
 
 #[test]
 fn hostile_configs_fail_every_command_with_exit_3_on_one_line() {
     let dir = tempdir("hostile");
-    let paper = std::fs::read_to_string(paper_config()).unwrap();
+    let paper = read(paper_config());
     let cases: Vec<(&str, Vec<u8>, &str)> = vec![
         (
             "malformed.toml",
@@ -129,14 +118,8 @@ fn hostile_configs_fail_every_command_with_exit_3_on_one_line() {
         ] {
             let mut args = cmd.to_vec();
             args.insert(if cmd[0] == "export" { 2 } else { 1 }, name);
-            let o = tripod(&dir, &args);
-            let e = stderr(&o);
-            assert_eq!(o.status.code(), Some(3), "{args:?}: {e}");
-            assert!(
-                e.starts_with("error: ") && e.contains(needle),
-                "{args:?}: {e}"
-            );
-            assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+            let e = fails(&dir, 3, &args, needle);
+            assert!(e.starts_with("error: "), "{args:?}: {e}");
         }
     }
 }
@@ -158,10 +141,6 @@ fn a_closed_stdout_is_an_output_error_not_a_panic() {
             .output()
             .unwrap();
         assert_eq!(o.status.code(), Some(5), "{args:?}: {}", stderr(&o));
-        assert!(
-            stderr(&o).contains("<stdout>: cannot write"),
-            "{}",
-            stderr(&o)
-        );
+        has(&stderr(&o), "<stdout>: cannot write");
     }
 }
