@@ -115,29 +115,26 @@ pub(crate) const VARY: &[&str] = &[
 pub(crate) const EVALUATIONS: &[&str] = &["2", "3", "0", "-1", "1e9", "100001", "x"];
 pub(crate) const SEED: &[&str] = &["1", "7", "-1", "x", "18446744073709551616"];
 
+/// The flags of `simulate`, with values worth trying; `--out` last.
+const SIMULATE: &[(&str, &[&str])] = &[
+    ("--rate", RATE),
+    ("--cycles", CYCLES),
+    ("--mode", MODE),
+    ("--model", MODEL),
+    ("--reactions", REACTIONS),
+    ("--format", FORMAT),
+    ("--out", OUT_DIR),
+];
+
 /// The flags each command takes, with values worth trying.
 pub(crate) fn flags(cmd: &str) -> &'static [(&'static str, &'static [&'static str])] {
     match cmd {
         "fk" => &[("--leg", LEG), ("--joints", JOINTS)],
         "ik" => &[("--leg", LEG), ("--foot", FOOT), ("--format", FORMAT)],
         "check" => &[("--format", FORMAT)],
-        "simulate" => &[
-            ("--rate", RATE),
-            ("--cycles", CYCLES),
-            ("--mode", MODE),
-            ("--model", MODEL),
-            ("--reactions", REACTIONS),
-            ("--format", FORMAT),
-            ("--out", OUT_DIR),
-        ],
-        "report" => &[
-            ("--rate", RATE),
-            ("--cycles", CYCLES),
-            ("--mode", MODE),
-            ("--model", MODEL),
-            ("--reactions", REACTIONS),
-            ("--format", FORMAT),
-        ],
+        "simulate" => SIMULATE,
+        // Those of `simulate` but its run folder.
+        "report" => &SIMULATE[..SIMULATE.len() - 1],
         "export" => &[
             ("-o", OUT_FILE),
             ("--out", OUT_FILE),
@@ -390,7 +387,7 @@ proptest! {
             &["export", "urdf"], &["sweep", "--set", "trunk.mass=1,2", "--rate", "1"],
             &["optimize", "--objective", "peak-torque", "--vary", "gait.stroke=0.02..0.04", "--evaluations", "1", "--quiet"],
         ] {
-            let mut args: Vec<String> = cmd.iter().map(|s| s.to_string()).collect();
+            let mut args = strings(cmd);
             args.insert(1 + usize::from(cmd[0] == "export"), p.clone());
             if let Err(e) = run(&args)? {
                 prop_assert_eq!(e.exit_code(), 3, "{:?}: {}", cmd, e);

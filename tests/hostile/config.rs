@@ -188,7 +188,7 @@ proptest! {
             vec!["ik", &p, "--format", "json"],
             vec!["ik", &p, "--leg", "2", "--foot=-0.05,0.05"],
         ] {
-            let _ = run(&args.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
+            let _ = run(&strings(&args))?;
         }
         if cheap {
             for args in [
@@ -197,7 +197,7 @@ proptest! {
             vec!["simulate", &p, "--rate", "5", "--out", "fuzz-out"],
             vec!["sweep", &p, "--set", "gait.stroke=0.02,0.03", "--rate", "5", "-o", "fuzz-out/sweep.csv"],
         ] {
-                let _ = run(&args.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
+                let _ = run(&strings(&args))?;
             }
         }
         let urdf = tripod_export::urdf(&cfg, &tripod_export::UrdfOptions::default()).expect("default options");
@@ -288,6 +288,33 @@ pub(crate) fn path_keys() -> Vec<Vec<Seg>> {
     .collect()
 }
 
+/// The config `base` with `edits` put at their keys, as TOML text (none
+/// where it does not serialise).
+fn edited(base: &str, edits: &[(Vec<Seg>, Value)]) -> Option<String> {
+    scratch();
+    let mut doc = Value::Table(base.parse().unwrap());
+    for (path, v) in edits {
+        set(&mut doc, path, v.clone());
+    }
+    toml::to_string(&doc).ok()
+}
+
+/// Writes `text` to `NAME.toml` in the scratch folder and runs `check` and
+/// a coarse `simulate` into `NAME-out` on it, under the error contract.
+fn check_and_simulate(name: &str, text: &str) -> Result<(), TestCaseError> {
+    let path = scratch().join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    let p = path.display().to_string();
+    let out = format!("{name}-out");
+    for args in [
+        vec!["check", &p, "--format", "json"],
+        vec!["simulate", &p, "--rate", "5", "--out", &out],
+    ] {
+        let _ = run(&strings(&args))?;
+    }
+    Ok(())
+}
+
 fn path_value() -> impl Strategy<Value = Value> {
     prop_oneof![
         3 => value(),
@@ -308,27 +335,14 @@ proptest! {
     fn arbitrary_path_values_never_panic(
         edits in prop::collection::vec((prop::sample::select(path_keys()), path_value()), 1..4)
     ) {
-        scratch();
         let base = include_str!("../../configs/hazra-hui-arc90.toml").replace("sweep_deg = 90.0", "sweep_deg = 9.0");
-        let mut doc = Value::Table(base.parse().unwrap());
-        for (path, v) in &edits {
-            set(&mut doc, path, v.clone());
-        }
-        let Ok(text) = toml::to_string(&doc) else { return Ok(()) };
+        let Some(text) = edited(&base, &edits) else { return Ok(()) };
         let Ok(cfg) = tripod_config::parse("fuzz.toml", &text) else { return Ok(()) };
         // Keep the runs cheap: a path that holds few cycles.
         if tripod_gait::Gait::planned_cycles(&cfg.gait) > 2 {
             return Ok(());
         }
-        let path = scratch().join("fuzz-path.toml");
-        std::fs::write(&path, &text).unwrap();
-        let p = path.display().to_string();
-        for args in [
-            vec!["check", &p, "--format", "json"],
-            vec!["simulate", &p, "--rate", "5", "--out", "fuzz-path-out"],
-        ] {
-            let _ = run(&args.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
-        }
+        check_and_simulate("fuzz-path", &text)?;
     }
 }
 
@@ -385,26 +399,13 @@ proptest! {
     fn arbitrary_contact_values_never_panic(
         edits in prop::collection::vec((prop::sample::select(contact_keys()), contact_value()), 1..3)
     ) {
-        scratch();
         let base = include_str!("../../configs/hazra-hui-cups.toml");
-        let mut doc = Value::Table(base.parse().unwrap());
-        for (path, v) in &edits {
-            set(&mut doc, path, v.clone());
-        }
-        let Ok(text) = toml::to_string(&doc) else { return Ok(()) };
+        let Some(text) = edited(base, &edits) else { return Ok(()) };
         if let Err(e) = tripod_config::parse("fuzz-contact.toml", &text) {
             prop_assert!(e.to_string().starts_with("fuzz-contact.toml"), "{e}");
             return Ok(());
         }
-        let path = scratch().join("fuzz-contact.toml");
-        std::fs::write(&path, &text).unwrap();
-        let p = path.display().to_string();
-        for args in [
-            vec!["check", &p, "--format", "json"],
-            vec!["simulate", &p, "--rate", "5", "--out", "fuzz-contact-out"],
-        ] {
-            let _ = run(&args.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
-        }
+        check_and_simulate("fuzz-contact", &text)?;
     }
 }
 
@@ -563,10 +564,7 @@ pub(crate) fn a_bad_optimize_vary_entry_names_the_file_line_and_entry() {
             tripod_config::PAPER_ROBOT_TOML
         );
         std::fs::write(d.join("vary-all.toml"), &text).unwrap();
-        let args: Vec<String> = ["optimize", "vary-all.toml", "-o", "vary-out"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
+        let args = strings(&["optimize", "vary-all.toml", "-o", "vary-out"]);
         let e = run(&args).unwrap().unwrap_err();
         assert_eq!(e.exit_code(), code, "{entries}: {e}");
         let m = e.message();

@@ -43,6 +43,11 @@ pub(crate) fn scratch() -> &'static Path {
     })
 }
 
+/// `args` as the owned strings [`run`] takes.
+pub(crate) fn strings(args: &[&str]) -> Vec<String> {
+    args.iter().map(|s| s.to_string()).collect()
+}
+
 /// Runs `tripod args...` in-process and checks the error contract; returns
 /// what it printed, or the error.
 pub(crate) fn run(args: &[String]) -> Result<Result<String, AppError>, TestCaseError> {

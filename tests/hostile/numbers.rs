@@ -99,11 +99,10 @@ pub(crate) fn numeric_keys() -> Vec<Vec<Seg>> {
         .collect()
 }
 
-/// Runs `check`, `report --format json` and `ik --format json` on the
-/// paper's config with `edits` applied; returns whether that config was
-/// valid.
-pub(crate) fn mutated_run(edits: &[(Vec<Seg>, Mutation)]) -> Result<bool, TestCaseError> {
-    scratch();
+/// The paper's config with `edits` applied: a number put at its key (at
+/// every element of an array), an element added to or dropped from an
+/// array; an edit that does not fit its key leaves it as it is.
+pub(crate) fn mutated<'a>(edits: impl IntoIterator<Item = &'a (Vec<Seg>, Mutation)>) -> Value {
     let mut doc = Value::Table(tripod_config::PAPER_ROBOT_TOML.parse().unwrap());
     for (path, m) in edits {
         let new = match (m, get(&doc, path)) {
@@ -126,6 +125,15 @@ pub(crate) fn mutated_run(edits: &[(Vec<Seg>, Mutation)]) -> Result<bool, TestCa
         };
         set(&mut doc, path, new);
     }
+    doc
+}
+
+/// Runs `check`, `report --format json` and `ik --format json` on the
+/// paper's config with `edits` applied; returns whether that config was
+/// valid.
+pub(crate) fn mutated_run(edits: &[(Vec<Seg>, Mutation)]) -> Result<bool, TestCaseError> {
+    scratch();
+    let doc = mutated(edits);
     let Ok(text) = toml::to_string(&doc) else {
         return Ok(false);
     };
@@ -146,7 +154,7 @@ pub(crate) fn mutated_run(edits: &[(Vec<Seg>, Mutation)]) -> Result<bool, TestCa
         runs.push(vec!["report", &p, "--rate", "10", "--format", "json"]);
     }
     for args in runs {
-        let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+        let args = strings(&args);
         match run(&args)? {
             Ok(out) => {
                 let word = non_finite_word(&out);

@@ -54,23 +54,9 @@ pub(crate) fn mutated_simulate_runs_leave_one_whole_run_and_no_temporaries() {
     let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig::with_cases(40));
     runner
         .run(&strategy, |edits| {
-            let mut doc = Value::Table(tripod_config::PAPER_ROBOT_TOML.parse().unwrap());
-            for (path, m) in &edits {
-                let new = match (m, get(&doc, path)) {
-                    (Mutation::Number(x), Some(Value::Array(a))) => {
-                        Value::Array(a.iter().map(|_| Value::Float(*x)).collect())
-                    }
-                    (Mutation::Number(x), _) => Value::Float(*x),
-                    (Mutation::Extra(x), Some(Value::Array(a))) => {
-                        let mut a = a.clone();
-                        a.push(Value::Float(*x));
-                        Value::Array(a)
-                    }
-                    (_, Some(v)) => v.clone(),
-                    (_, None) => continue,
-                };
-                set(&mut doc, path, new);
-            }
+            // These runs never shorten an array: a `Drop` leaves its key
+            // as it is.
+            let doc = mutated(edits.iter().filter(|(_, m)| !matches!(m, Mutation::Drop)));
             let Ok(text) = toml::to_string(&doc) else {
                 return Ok(());
             };
