@@ -31,22 +31,30 @@ fn tripod(args: &[&str]) -> String {
     String::from_utf8(o.stdout).unwrap()
 }
 
-#[test]
-fn the_readme_sweep_answer_is_what_the_sweep_prints() {
-    let dir = std::env::temp_dir().join(format!("tripod-docs-{}", std::process::id()));
+/// What `tripod sweep args... -o CSV` prints, and the CSV it writes, from
+/// a scratch folder `tag` of its own.
+fn sweep(tag: &str, args: &[&str]) -> (String, String) {
+    let dir = std::env::temp_dir().join(format!("tripod-docs-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("sweep.csv");
-    let printed = tripod(&[
-        "sweep",
-        "--set",
-        "link2.length=0.05:0.08:13",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
-    let line = printed
+    let printed = tripod(&[&["sweep"], args, &["-o", out.to_str().unwrap()]].concat());
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    (printed, csv)
+}
+
+/// The line of `printed` that starts with `start`.
+fn line_starting<'a>(printed: &'a str, start: &str) -> &'a str {
+    printed
         .lines()
-        .find(|l| l.starts_with("lowest peak |tau1|"))
-        .unwrap_or_else(|| panic!("no tau1 answer in:\n{printed}"));
+        .find(|l| l.starts_with(start))
+        .unwrap_or_else(|| panic!("no `{start}` answer in:\n{printed}"))
+}
+
+#[test]
+fn the_readme_sweep_answer_is_what_the_sweep_prints() {
+    let (printed, csv) = sweep("tau1", &["--set", "link2.length=0.05:0.08:13"]);
+    let line = line_starting(&printed, "lowest peak |tau1|");
     assert!(
         doc("README.md").contains(line.trim()),
         "README does not quote `{line}`"
@@ -54,9 +62,7 @@ fn the_readme_sweep_answer_is_what_the_sweep_prints() {
     // The paper's 0.06 m: the row of the CSV is in the README too.
     assert!(doc("README.md").contains("to 3.867e-2 N m at the paper's 0.06 m"));
     // Every combination has its row.
-    let rows = std::fs::read_to_string(&out).unwrap().lines().count();
-    let _ = std::fs::remove_dir_all(&dir);
-    assert_eq!(rows, 1 + 13);
+    assert_eq!(csv.lines().count(), 1 + 13);
 }
 
 #[test]
@@ -122,17 +128,9 @@ fn the_figure_3_ranges_in_plots_md_are_what_report_prints() {
 /// prints for the examples.
 #[test]
 fn the_turning_limits_in_gait_md_are_what_the_sweeps_print() {
-    let dir = std::env::temp_dir().join(format!("tripod-docs-turn-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let out = dir.join("sweep.csv");
     let rows = |keys: usize, args: &[&str]| -> Vec<(String, bool)> {
-        let mut a = vec!["sweep"];
-        a.extend_from_slice(args);
-        a.extend_from_slice(&["--rate", "10", "-o", out.to_str().unwrap()]);
-        tripod(&a);
-        std::fs::read_to_string(&out)
-            .unwrap()
-            .lines()
+        let (_, csv) = sweep("turn", &[args, &["--rate", "10"]].concat());
+        csv.lines()
             .skip(1)
             .map(|l| {
                 let f: Vec<&str> = l.split(',').collect();
@@ -162,7 +160,6 @@ fn the_turning_limits_in_gait_md_are_what_the_sweeps_print() {
         ],
     );
     assert_eq!(spot, vec![("43".into(), true), ("44".into(), false)]);
-    let _ = std::fs::remove_dir_all(&dir);
     let gait = doc("docs/gait.md");
     assert!(gait.contains("| left (counterclockwise) | 0.038 m | 0.132 rad/s (7.54 deg/s) |"));
     assert!(gait.contains("| counterclockwise | 43 deg | 0.235 rad/s (13.4 deg/s) |"));
@@ -185,24 +182,17 @@ fn the_turning_limits_in_gait_md_are_what_the_sweeps_print() {
 
 #[test]
 fn the_readme_smallest_cup_is_what_the_sweep_prints() {
-    let dir = std::env::temp_dir().join(format!("tripod-docs-cup-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let out = dir.join("sweep.csv");
-    let printed = tripod(&[
-        "sweep",
-        "configs/hazra-hui-cups-vacuum.toml",
-        "--rate",
-        "100",
-        "--set",
-        "legs[*].contact.radius=0.0060:0.0070:11",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
-    let line = printed
-        .lines()
-        .find(|l| l.starts_with("stays on the wall"))
-        .unwrap_or_else(|| panic!("no stability answer in:\n{printed}"));
-    let _ = std::fs::remove_dir_all(&dir);
+    let (printed, _) = sweep(
+        "cup",
+        &[
+            "configs/hazra-hui-cups-vacuum.toml",
+            "--rate",
+            "100",
+            "--set",
+            "legs[*].contact.radius=0.0060:0.0070:11",
+        ],
+    );
+    let line = line_starting(&printed, "stays on the wall");
     for d in ["README.md", "docs/stability.md"] {
         assert!(doc(d).contains(line.trim()), "{d} does not quote `{line}`");
     }

@@ -106,20 +106,10 @@ fn every_link_joint_mass_com_inertia_and_limit_matches_the_config() {
                 joints.insert(format!("leg{n}_{s}"));
             }
         }
-        assert_eq!(
-            r.links
-                .iter()
-                .map(|l| l.name.clone())
-                .collect::<BTreeSet<_>>(),
-            links
-        );
-        assert_eq!(
-            r.joints
-                .iter()
-                .map(|j| j.name.clone())
-                .collect::<BTreeSet<_>>(),
-            joints
-        );
+        let link_names: BTreeSet<String> = r.links.iter().map(|l| l.name.clone()).collect();
+        let joint_names: BTreeSet<String> = r.joints.iter().map(|j| j.name.clone()).collect();
+        assert_eq!(link_names, links);
+        assert_eq!(joint_names, joints);
         assert_eq!(r.links.len(), 10, "no duplicates");
         assert_eq!(r.joints.len(), 9, "no duplicates");
 
