@@ -27,7 +27,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tripod_config::{RobotConfig, paper_robot};
 use tripod_dynamics::{
-    BaseMotion, JointState, ReactionRule, RneaData, RneaEnv, RneaModel, TipLoad, TorqueModel, rnea,
+    BaseMotion, JointState, LegDynamics, ReactionRule, RneaData, RneaEnv, RneaModel, TipLoad,
+    TorqueModel, TorqueParts, rnea,
 };
 use tripod_geometry::{Real, Vec2, Vec3};
 use tripod_sim::{Controller, Tick, TickData, run, tick};
@@ -63,6 +64,29 @@ fn leg1_states(ctrl: &Controller) -> Vec<JointState> {
         .collect()
 }
 
+/// The next of `xs`, in turn: `k` steps on, wrapping.
+fn next<'a, T>(xs: &'a [T], k: &mut usize) -> &'a T {
+    *k = (*k + 1) % xs.len();
+    &xs[*k]
+}
+
+/// The tick at the next of the seeded times `ts`, in turn, into `out`.
+fn tick_next(ctrl: &Controller, data: &mut TickData, ts: &[Real], k: &mut usize, out: &mut Tick) {
+    tick(ctrl, data, black_box(*next(ts, k)), out).unwrap();
+}
+
+/// The next of the cycle's `n` consecutive 1 kHz ticks, wrapping, into
+/// `out`: what a controller runs.
+fn tick_1khz(ctrl: &Controller, data: &mut TickData, j: &mut usize, n: usize, out: &mut Tick) {
+    *j = (*j + 1) % n;
+    tick(ctrl, data, black_box(ctrl.tick_time(*j, 1000.0)), out).unwrap();
+}
+
+/// The closed-form torques of leg 1 at `s`, with `tip` the foot force.
+fn leg_torques(dynamics: &LegDynamics, s: &JointState, g: Vec2, tip: Vec2) -> TorqueParts {
+    dynamics.torques(TorqueModel::RigidBody, black_box(s), Vec2::zeros(), g, tip)
+}
+
 fn bench_leg(c: &mut Criterion) {
     let cfg = paper_robot();
     let ctrl = controller(&cfg, ReactionRule::MinNorm);
@@ -74,27 +98,15 @@ fn bench_leg(c: &mut Criterion) {
     let mut grp = c.benchmark_group("leg");
     let mut k = 0;
     grp.bench_function("fk", |b| {
-        b.iter(|| {
-            k = (k + 1) % states.len();
-            black_box(leg.foot(black_box(states[k].q)))
-        })
+        b.iter(|| black_box(leg.foot(black_box(next(&states, &mut k).q))))
     });
     grp.bench_function("ik both branches", |b| {
-        b.iter(|| {
-            k = (k + 1) % feet.len();
-            black_box(leg.ik(black_box(feet[k])).unwrap())
-        })
+        b.iter(|| black_box(leg.ik(black_box(*next(&feet, &mut k))).unwrap()))
     });
     grp.bench_function("torque decomposition", |b| {
         b.iter(|| {
-            k = (k + 1) % states.len();
-            black_box(dynamics.torques(
-                TorqueModel::RigidBody,
-                black_box(&states[k]),
-                Vec2::zeros(),
-                g,
-                Vec2::new(0.1, 0.3),
-            ))
+            let s = next(&states, &mut k);
+            black_box(leg_torques(dynamics, s, g, Vec2::new(0.1, 0.3)))
         })
     });
     grp.finish();
@@ -107,10 +119,7 @@ fn bench_trajectory_and_gait(c: &mut Criterion) {
     let mut grp = c.benchmark_group("trajectory");
     let mut k = 0;
     grp.bench_function("lspb sample", |b| {
-        b.iter(|| {
-            k = (k + 1) % ts.len();
-            black_box(lspb.sample(black_box(ts[k] / 3.0)))
-        })
+        b.iter(|| black_box(lspb.sample(black_box(next(&ts, &mut k) / 3.0))))
     });
     grp.finish();
     let mut grp = c.benchmark_group("gait");
@@ -124,8 +133,8 @@ fn bench_trajectory_and_gait(c: &mut Criterion) {
         let mut out = tripod_gait::GaitSample::default();
         grp.bench_function(format!("whole-robot sample, {}", mode.name()), |b| {
             b.iter(|| {
-                k = (k + 1) % ts.len();
-                gait.sample(black_box(ts[k]), &mut out).unwrap();
+                gait.sample(black_box(*next(&ts, &mut k)), &mut out)
+                    .unwrap();
                 black_box(&out);
             })
         });
@@ -147,8 +156,7 @@ fn bench_tick(c: &mut Criterion) {
         let mut k = 0;
         grp.bench_function(name, |b| {
             b.iter(|| {
-                k = (k + 1) % ts.len();
-                tick(&ctrl, &mut data, black_box(ts[k]), &mut out).unwrap();
+                tick_next(&ctrl, &mut data, &ts, &mut k, &mut out);
                 black_box(&out);
             })
         });
@@ -188,20 +196,13 @@ fn bench_rnea(c: &mut Criterion) {
     let mut k = 0;
     grp.bench_function("closed form", |b| {
         b.iter(|| {
-            k = (k + 1) % states.len();
-            black_box(dynamics.torques(
-                TorqueModel::RigidBody,
-                black_box(&states[k]),
-                Vec2::zeros(),
-                g,
-                Vec2::zeros(),
-            ))
+            let s = next(&states, &mut k);
+            black_box(leg_torques(dynamics, s, g, Vec2::zeros()))
         })
     });
     grp.bench_function("generic rnea", |b| {
         b.iter(|| {
-            k = (k + 1) % states.len();
-            let s = black_box(&states[k]);
+            let s = black_box(next(&states, &mut k));
             let tau = rnea(&model, &mut data, &s.q, &s.qd, &s.qdd, &env).unwrap();
             black_box(tau[0] + tau[1])
         })
@@ -237,8 +238,7 @@ fn bench_floor(c: &mut Criterion) {
         b.iter(|| {
             let mut acc = 0.0;
             for _leg in 0..3 {
-                k = (k + 1) % inputs.len();
-                let x = black_box(inputs[k]);
+                let x = black_box(*next(&inputs, &mut k));
                 acc += (x[0] * x[0] + x[1] * x[1]).sqrt()
                     + (x[4] * x[5]).sqrt()
                     + x[3].atan2(x[2])
@@ -267,8 +267,7 @@ fn bench_contact(c: &mut Criterion) {
     let mut k = 0;
     grp.bench_function("cups: tick + contact solve (min-norm)", |b| {
         b.iter(|| {
-            k = (k + 1) % ts.len();
-            tick(&ctrl, &mut data, black_box(ts[k]), &mut out).unwrap();
+            tick_next(&ctrl, &mut data, &ts, &mut k, &mut out);
             black_box(
                 tripod_contact::solve(&problem(&out), tripod_contact::Objective::MinNorm).unwrap(),
             )
@@ -282,14 +281,7 @@ fn bench_contact(c: &mut Criterion) {
     let n = ctrl.tick_count(1000.0).unwrap();
     grp.bench_function("cups: 1 kHz tick + warm contact solve (min-norm)", |b| {
         b.iter(|| {
-            j = (j + 1) % n;
-            tick(
-                &ctrl,
-                &mut data,
-                black_box(ctrl.tick_time(j, 1000.0)),
-                &mut out,
-            )
-            .unwrap();
+            tick_1khz(&ctrl, &mut data, &mut j, n, &mut out);
             black_box(
                 solver
                     .solve(&problem(&out), tripod_contact::Objective::MinNorm)
@@ -299,8 +291,7 @@ fn bench_contact(c: &mut Criterion) {
     });
     grp.bench_function("cups: tick + contact solve + safety factor", |b| {
         b.iter(|| {
-            k = (k + 1) % ts.len();
-            tick(&ctrl, &mut data, black_box(ts[k]), &mut out).unwrap();
+            tick_next(&ctrl, &mut data, &ts, &mut k, &mut out);
             let p = problem(&out);
             black_box(tripod_contact::solve(&p, tripod_contact::Objective::MinNorm).unwrap());
             black_box(tripod_contact::safety_factor(&p).unwrap())
@@ -314,14 +305,7 @@ fn bench_contact(c: &mut Criterion) {
         "cups: 1 kHz tick + warm contact solve + warm safety factor",
         |b| {
             b.iter(|| {
-                j = (j + 1) % n;
-                tick(
-                    &ctrl,
-                    &mut data,
-                    black_box(ctrl.tick_time(j, 1000.0)),
-                    &mut out,
-                )
-                .unwrap();
+                tick_1khz(&ctrl, &mut data, &mut j, n, &mut out);
                 let p = problem(&out);
                 black_box(
                     solver
@@ -337,14 +321,7 @@ fn bench_contact(c: &mut Criterion) {
     let mut solver = tripod_contact::Solver::new();
     grp.bench_function("cups: 1 kHz tick + warm contact solve (min-torque)", |b| {
         b.iter(|| {
-            j = (j + 1) % n;
-            tick(
-                &ctrl,
-                &mut data,
-                black_box(ctrl.tick_time(j, 1000.0)),
-                &mut out,
-            )
-            .unwrap();
+            tick_1khz(&ctrl, &mut data, &mut j, n, &mut out);
             black_box(
                 tripod::contact_solve(
                     &mut solver,
