@@ -2,6 +2,8 @@
 //! (issue 21: the control tick stays allocation-free and no slower). One
 //! 6 s cycle of the paper's robot at 1 kHz (6001 ticks):
 //! - `tripod_sim::run` into a preallocated buffer (the bare loop);
+//! - the same by hand with the statistics and the support feet's slides
+//!   (what the loop hands its observers);
 //! - `Study::run` with the statistics as its observer (what `tripod
 //!   report` and the checks run);
 //!
@@ -34,6 +36,25 @@ fn loops(c: &mut Criterion) {
     let mut data = TickData::new();
     grp.bench_function("paper: bare tick loop into a buffer (6001 ticks)", |b| {
         b.iter(|| black_box(tripod_sim::run(ctrl, &mut data, rate, &mut buf).unwrap()))
+    });
+    grp.bench_function("paper: by hand, tick + Stats + slides (6001 ticks)", |b| {
+        b.iter(|| {
+            let (mut data, mut out) = (TickData::new(), Tick::default());
+            let mut stats = Stats::default();
+            for k in 0..n {
+                let t = ctrl.tick_time(k, rate);
+                tick(ctrl, &mut data, t, &mut out).unwrap();
+                stats.add(&out);
+                for i in 0..tripod_geometry::LEGS {
+                    let leg = &out.gait.legs[i];
+                    if leg.phase == tripod_gait::Phase::Support {
+                        let c = ctrl.gait().contact(i, t).unwrap();
+                        stats.add_slide(i, (leg.foot_world.xy() - c).norm());
+                    }
+                }
+            }
+            black_box(stats.ticks)
+        })
     });
     grp.bench_function("paper: Study::run with Stats (6001 ticks)", |b| {
         b.iter(|| {
