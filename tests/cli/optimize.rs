@@ -236,10 +236,7 @@ fn hostile_flags_end_in_one_line_naming_the_flag_and_the_allowed_values() {
             "--vary: `legs[1].branch` = up: the config does not take it",
         ),
         ("legs[1].branch=positive", "at least two choices"),
-        (
-            "gait.mode=0.1:0.2",
-            "`gait.mode` is a string, not a number",
-        ),
+        ("gait.mode=0.1:0.2", "`gait.mode` is a string, not a number"),
     ] {
         refused(&["--objective", "peak-torque", "--vary", vary], want);
     }
