@@ -342,6 +342,62 @@ pub(crate) struct TimePanel<'a> {
     pub t: (f64, f64),
 }
 
+/// What one panel of a grid of time panels draws: its caption, y-axis
+/// description and lines, and the leg whose swings it shades.
+pub(crate) struct PanelLines {
+    pub caption: String,
+    pub y_desc: String,
+    pub lines: Vec<(Vec<(f64, f64)>, ShapeStyle)>,
+    pub leg: usize,
+}
+
+/// What every panel of a grid of time panels shades and marks: the swings
+/// of each leg, the falls and the stage changes.
+pub(crate) struct Shading<'a> {
+    pub shade: &'a [Vec<(f64, f64)>; LEGS],
+    pub falls: &'a [(f64, f64)],
+    pub marks: &'a [f64],
+}
+
+/// The time panels of `main` split evenly into `grid` (rows, columns), in
+/// reading order, panel `k` drawn from `panel(k)` over the times `t` with
+/// its leg's `shade`, the `falls` and the stage `marks`.
+pub(crate) fn time_panels<DB: DrawingBackend>(
+    main: &DrawingArea<DB, Shift>,
+    grid: (usize, usize),
+    shading: &Shading<'_>,
+    t: (f64, f64),
+    mut panel: impl FnMut(usize) -> PanelLines,
+) -> DResult<Vec<PanelMap>> {
+    let mut maps = Vec::new();
+    for (k, area) in main.split_evenly(grid).iter().enumerate() {
+        let PanelLines {
+            caption,
+            y_desc,
+            lines,
+            leg,
+        } = panel(k);
+        maps.push(time_panel(
+            area,
+            &TimePanel {
+                caption,
+                y_desc,
+                lines,
+                shade: &shading.shade[leg],
+                falls: shading.falls,
+                marks: shading.marks,
+                t,
+            },
+        )?);
+    }
+    Ok(maps)
+}
+
+/// The first and last of the run's times, s.
+pub(crate) fn time_span(t: &[f64]) -> (f64, f64) {
+    (t[0], t[t.len() - 1])
+}
+
 pub(crate) fn time_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &TimePanel<'_>,
@@ -352,13 +408,7 @@ pub(crate) fn time_panel<DB: DrawingBackend>(
             .iter()
             .flat_map(|(pts, _)| pts.iter().map(|(_, y)| y)),
     );
-    let mut chart = e(ChartBuilder::on(&area)
-        .margin_left(8)
-        .margin_right(18)
-        .margin_bottom(4)
-        .x_label_area_size(40)
-        .y_label_area_size(78)
-        .build_cartesian_2d(p.t.0..p.t.1, lo..hi))?;
+    let mut chart = panel_chart(&area, p.t, (lo, hi))?;
     let (xt, yt) = (Ticks::new(p.t, 13, 1.0), Ticks::new((lo, hi), 7, 1.0));
     e(chart.draw_series(
         p.shade
@@ -370,20 +420,7 @@ pub(crate) fn time_panel<DB: DrawingBackend>(
             .iter()
             .map(|&(a, b)| Rectangle::new([(a, lo), (b, hi)], FALL_FILL.filled())),
     ))?;
-    e(chart
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc(p.y_desc.as_str())
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 15))
-        .light_line_style(GRID_LIGHT.stroke_width(1))
-        .bold_line_style(GRID_BOLD.stroke_width(1))
-        .max_light_lines(1)
-        .x_labels(xt.n)
-        .y_labels(yt.n)
-        .x_label_formatter(&|v| xt.label(*v))
-        .y_label_formatter(&|v| yt.label(*v))
-        .draw())?;
+    draw_mesh(&mut chart, "time (s)", &p.y_desc, &xt, &yt)?;
     for &m in p.marks {
         e(chart.draw_series(LineSeries::new(
             [(m, lo), (m, hi)],
@@ -408,6 +445,22 @@ pub(crate) fn time_panel<DB: DrawingBackend>(
         t0: p.t.0,
         t1: p.t.1,
     })
+}
+
+/// The chart of one panel (a time panel, a torque-speed panel) over the box
+/// `x` x `y`, with its margins and label areas.
+pub(crate) fn panel_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    x: (f64, f64),
+    y: (f64, f64),
+) -> DResult<Chart2d<'a, DB>> {
+    e(ChartBuilder::on(area)
+        .margin_left(8)
+        .margin_right(18)
+        .margin_bottom(4)
+        .x_label_area_size(40)
+        .y_label_area_size(78)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1))
 }
 
 /// Swing intervals of the legs, s.
@@ -461,6 +514,19 @@ pub(crate) fn equal_chart<'a, DB: DrawingBackend>(
     let mut chart = e(build(x, y))?;
     // plotters' default label count, 11, kept.
     let (xt, yt) = (Ticks::new(x, 11, 1e3), Ticks::new(y, 11, 1e3));
+    draw_mesh(&mut chart, x_desc, y_desc, &xt, &yt)?;
+    Ok(chart)
+}
+
+/// The mesh of every x-y chart: both axes described and labelled from
+/// `xt` and `yt`, light and bold grid lines.
+pub(crate) fn draw_mesh<DB: DrawingBackend>(
+    chart: &mut Chart2d<'_, DB>,
+    x_desc: &str,
+    y_desc: &str,
+    xt: &Ticks,
+    yt: &Ticks,
+) -> DResult<()> {
     e(chart
         .configure_mesh()
         .x_desc(x_desc)
@@ -474,8 +540,7 @@ pub(crate) fn equal_chart<'a, DB: DrawingBackend>(
         .y_labels(yt.n)
         .x_label_formatter(&|v| xt.label(*v))
         .y_label_formatter(&|v| yt.label(*v))
-        .draw())?;
-    Ok(chart)
+        .draw())
 }
 
 pub(crate) fn bbox<'a>(

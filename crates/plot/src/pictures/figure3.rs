@@ -32,9 +32,12 @@ impl Picture for Figure3<'_> {
         let run = self.run;
         let (main, leg) = frame(root, self.title, &self.made.line, 44)?;
         let t = run.times();
-        let span = (t[0], t[t.len() - 1]);
-        let mut maps = Vec::new();
-        for (k, area) in main.split_evenly((LEGS, 2)).iter().enumerate() {
+        let shading = Shading {
+            shade: &self.shade,
+            falls: &[],
+            marks: &self.marks,
+        };
+        let maps = time_panels(&main, (LEGS, 2), &shading, time_span(&t), |k| {
             let (l, j) = (k / 2, k % 2);
             let mut lines = Vec::new();
             for &c in self.parts {
@@ -45,19 +48,13 @@ impl Picture for Figure3<'_> {
                     COMPONENT_COLOURS[c].stroke_width(width),
                 ));
             }
-            maps.push(time_panel(
-                area,
-                &TimePanel {
-                    caption: format!("({}) Joint {} of Leg-{}", PANEL_LETTERS[k], j + 1, l + 1),
-                    y_desc: format!("torque ({})", self.unit.0),
-                    lines,
-                    shade: &self.shade[l],
-                    falls: &[],
-                    marks: &self.marks,
-                    t: span,
-                },
-            )?);
-        }
+            PanelLines {
+                caption: format!("({}) Joint {} of Leg-{}", PANEL_LETTERS[k], j + 1, l + 1),
+                y_desc: format!("torque ({})", self.unit.0),
+                lines,
+                leg: l,
+            }
+        })?;
         let mut items: Vec<(Key, String)> = self
             .parts
             .iter()

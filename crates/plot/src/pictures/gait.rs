@@ -30,7 +30,7 @@ impl Picture for GaitDiagram<'_> {
         )?;
         let (top, bottom) = main.split_vertically(330);
         let t = run.times();
-        let (t0, t1) = (t[0], t[t.len() - 1]);
+        let (t0, t1) = time_span(&t);
         let top = e(top.titled(
             "Phases (bars: swing; thin line: support)",
             (FONT, 18, FontStyle::Bold).into_font(),

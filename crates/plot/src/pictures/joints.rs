@@ -37,9 +37,12 @@ impl Picture for Joints<'_> {
             44,
         )?;
         let t = run.times();
-        let span = (t[0], t[t.len() - 1]);
-        let mut maps = Vec::new();
-        for (k, area) in main.split_evenly((3, LEGS)).iter().enumerate() {
+        let shading = Shading {
+            shade: &self.shade,
+            falls: &[],
+            marks: &self.marks,
+        };
+        let maps = time_panels(&main, (3, LEGS), &shading, time_span(&t), |k| {
             let (r, l) = (k / LEGS, k % LEGS);
             let (of, y_desc, what) = ROWS[r];
             let mut lines = Vec::new();
@@ -47,19 +50,13 @@ impl Picture for Joints<'_> {
                 let y = run.column(|s| of(&s.legs[l])[j]);
                 lines.push((decimate(&t, &y, 480, 1.0), JOINT_COLOURS[j].stroke_width(2)));
             }
-            maps.push(time_panel(
-                area,
-                &TimePanel {
-                    caption: format!("Leg {}: joint {what}", l + 1),
-                    y_desc: y_desc.into(),
-                    lines,
-                    shade: &self.shade[l],
-                    falls: &[],
-                    marks: &self.marks,
-                    t: span,
-                },
-            )?);
-        }
+            PanelLines {
+                caption: format!("Leg {}: joint {what}", l + 1),
+                y_desc: y_desc.into(),
+                lines,
+                leg: l,
+            }
+        })?;
         legend(
             &leg,
             &[

@@ -93,10 +93,13 @@ impl Picture for Stability<'_> {
             &self.made.line,
             44,
         )?;
-        let t = run.times();
-        let span = (t[0], t[t.len() - 1]);
-        let mut maps = Vec::new();
-        for (k, area) in main.split_evenly((3, LEGS)).iter().enumerate() {
+        let span = time_span(&run.times());
+        let shading = Shading {
+            shade: &self.shade,
+            falls: &self.falls,
+            marks: &self.marks,
+        };
+        let maps = time_panels(&main, (3, LEGS), &shading, span, |k| {
             let (r, l) = (k / LEGS, k % LEGS);
             let mut lines = Vec::new();
             let (caption, y_desc) = match r {
@@ -133,19 +136,13 @@ impl Picture for Stability<'_> {
                 lines = vec![(vec![(span.0, 0.0), (span.1, 0.0)], GREY.stroke_width(1))];
             }
             lines.retain(|(p, _)| !p.is_empty());
-            maps.push(time_panel(
-                area,
-                &TimePanel {
-                    caption: format!("Foot {}: {caption}", l + 1),
-                    y_desc: y_desc.into(),
-                    lines,
-                    shade: &self.shade[l],
-                    falls: &self.falls,
-                    marks: &self.marks,
-                    t: span,
-                },
-            )?);
-        }
+            PanelLines {
+                caption: format!("Foot {}: {caption}", l + 1),
+                y_desc: y_desc.into(),
+                lines,
+                leg: l,
+            }
+        })?;
         let mut keys = vec![
             (
                 Key::Line(NEED, 3),

@@ -91,33 +91,20 @@ impl Picture for TorqueSpeed<'_> {
                 ),
                 (crate::FONT_FAMILY, 18, FontStyle::Bold).into_font(),
             ))?;
-            let mut chart = e(ChartBuilder::on(&area)
-                .margin_left(8)
-                .margin_right(18)
-                .margin_bottom(4)
-                .x_label_area_size(40)
-                .y_label_area_size(78)
-                .build_cartesian_2d(-xr..xr, -yr..yr))?;
+            let mut chart = panel_chart(&area, (-xr, xr), (-yr, yr))?;
             let (xt, yt) = (Ticks::new((-xr, xr), 9, 1.0), Ticks::new((-yr, yr), 7, 1.0));
             let outline = envelope_outline(&m, 200);
             e(chart.draw_series(std::iter::once(Polygon::new(
                 outline.clone(),
                 ENVELOPE_FILL.filled(),
             ))))?;
-            e(chart
-                .configure_mesh()
-                .x_desc("joint speed (rad/s)")
-                .y_desc("joint torque (N·m)")
-                .label_style((crate::FONT_FAMILY, 14))
-                .axis_desc_style((crate::FONT_FAMILY, 15))
-                .light_line_style(GRID_LIGHT.stroke_width(1))
-                .bold_line_style(GRID_BOLD.stroke_width(1))
-                .max_light_lines(1)
-                .x_labels(xt.n)
-                .y_labels(yt.n)
-                .x_label_formatter(&|v| xt.label(*v))
-                .y_label_formatter(&|v| yt.label(*v))
-                .draw())?;
+            draw_mesh(
+                &mut chart,
+                "joint speed (rad/s)",
+                "joint torque (N·m)",
+                &xt,
+                &yt,
+            )?;
             for axis in [[(-xr, 0.0), (xr, 0.0)], [(0.0, -yr), (0.0, yr)]] {
                 e(chart.draw_series(LineSeries::new(axis, GREY.stroke_width(1))))?;
             }
