@@ -297,17 +297,22 @@ proptest! {
     }
 }
 
-/// Equal weights below 1 do not change `MinNorm` (the weighted mean is the
-/// mean; every force scales by `w / W`), to round-off.
-#[test]
-fn equal_weights_leave_min_norm_unchanged() {
-    let legs = paper_legs();
+/// The paper's legs with uniform links, rigid-body torques and min-norm
+/// reactions.
+fn min_norm_model() -> DynamicsModel {
     let params = paper_params(
         TorqueModel::RigidBody,
         ReactionRule::MinNorm,
         uniform_links(),
     );
-    let model = DynamicsModel::new(&legs, &params).unwrap();
+    DynamicsModel::new(&paper_legs(), &params).unwrap()
+}
+
+/// Equal weights below 1 do not change `MinNorm` (the weighted mean is the
+/// mean; every force scales by `w / W`), to round-off.
+#[test]
+fn equal_weights_leave_min_norm_unchanged() {
+    let model = min_norm_model();
     for support in [[true; LEGS], [false, true, true]] {
         let m = Motion {
             support,
@@ -339,13 +344,7 @@ fn equal_weights_leave_min_norm_unchanged() {
 
 #[test]
 fn heading_and_load_errors() {
-    let legs = paper_legs();
-    let params = paper_params(
-        TorqueModel::RigidBody,
-        ReactionRule::MinNorm,
-        uniform_links(),
-    );
-    let model = DynamicsModel::new(&legs, &params).unwrap();
+    let model = min_norm_model();
     let mut data = DynamicsData::new();
     let mut out = RobotTorques::default();
     let ok = RobotState::from_joints(
@@ -354,74 +353,56 @@ fn heading_and_load_errors() {
         Vec2::zeros(),
         [true; LEGS],
     );
-    let run = |s: RobotState, data: &mut DynamicsData, out: &mut RobotTorques| {
-        robot_torques(&model, data, &s, out)
+    let cases = [
+        (
+            RobotState {
+                heading: Real::NAN,
+                ..ok
+            },
+            "trunk heading = NaN is not finite",
+        ),
+        (
+            RobotState {
+                heading_rate: Real::INFINITY,
+                ..ok
+            },
+            "trunk heading rate = inf is not finite",
+        ),
+        (
+            RobotState {
+                heading_acc: Real::NEG_INFINITY,
+                ..ok
+            },
+            "trunk heading acceleration = -inf is not finite",
+        ),
+        (
+            RobotState {
+                load: [1.0, 1.5, 1.0],
+                ..ok
+            },
+            "leg 2: load weight = 1.5 is out of range (allowed: 0 to 1)",
+        ),
+        (
+            RobotState {
+                load: [1.0, 1.0, -0.1],
+                ..ok
+            },
+            "leg 3: load weight = -0.1 is out of range (allowed: 0 to 1)",
+        ),
+        (
+            RobotState {
+                load: [Real::NAN, 1.0, 1.0],
+                ..ok
+            },
+            "leg 1: load weight = NaN is out of range (allowed: 0 to 1)",
+        ),
+    ];
+    for (s, want) in cases {
+        let e = robot_torques(&model, &mut data, &s, &mut out)
             .unwrap_err()
-            .to_string()
-    };
-    let e = run(
-        RobotState {
-            heading: Real::NAN,
-            ..ok
-        },
-        &mut data,
-        &mut out,
-    );
-    assert_eq!(e, "trunk heading = NaN is not finite");
-    let e = run(
-        RobotState {
-            heading_rate: Real::INFINITY,
-            ..ok
-        },
-        &mut data,
-        &mut out,
-    );
-    assert_eq!(e, "trunk heading rate = inf is not finite");
-    let e = run(
-        RobotState {
-            heading_acc: Real::NEG_INFINITY,
-            ..ok
-        },
-        &mut data,
-        &mut out,
-    );
-    assert_eq!(e, "trunk heading acceleration = -inf is not finite");
-    let e = run(
-        RobotState {
-            load: [1.0, 1.5, 1.0],
-            ..ok
-        },
-        &mut data,
-        &mut out,
-    );
-    assert_eq!(
-        e,
-        "leg 2: load weight = 1.5 is out of range (allowed: 0 to 1)"
-    );
-    let e = run(
-        RobotState {
-            load: [1.0, 1.0, -0.1],
-            ..ok
-        },
-        &mut data,
-        &mut out,
-    );
-    assert_eq!(
-        e,
-        "leg 3: load weight = -0.1 is out of range (allowed: 0 to 1)"
-    );
-    let e = run(
-        RobotState {
-            load: [Real::NAN, 1.0, 1.0],
-            ..ok
-        },
-        &mut data,
-        &mut out,
-    );
-    assert_eq!(
-        e,
-        "leg 1: load weight = NaN is out of range (allowed: 0 to 1)"
-    );
+            .to_string();
+        assert_eq!(e, want, "the case that should fail with {want:?}");
+    }
     assert!(robot_torques(&model, &mut data, &ok, &mut out).is_ok());
     // The solver on its own: only support feet's weights are read.
     let mut p = ReactionProblem {

@@ -1,4 +1,5 @@
 use super::*;
+use tripod_dynamics::TorqueParts;
 
 /// Eqs. (6)-(7) at one state, against values evaluated by hand
 /// (independently, in double precision, from the printed equations):
@@ -47,6 +48,37 @@ fn eqs_6_7_reproduced_at_one_state() {
     assert_eq!(t.foot, [0.0; 2]);
 }
 
+/// One leg (mount `mount` deg, links `l1`, `l2` m with `links`) at state
+/// `s` under a body acceleration `ay` along y and gravity `gm` down: the
+/// paper's torques, the rigid-body ones, their scale and the cosines of
+/// the links' world angles, `c12` and `c123`.
+struct PaperAndRigid {
+    p: TorqueParts,
+    r: TorqueParts,
+    scale: Real,
+    c12: Real,
+    c123: Real,
+}
+
+fn paper_and_rigid(
+    (mount, l1, l2): (Real, Real, Real),
+    links: [LinkInertia; 2],
+    s: &JointState,
+    (ay, gm): (Real, Real),
+) -> PaperAndRigid {
+    let l = leg(1, mount, 0.05, l1, l2);
+    let d = LegDynamics::new(&l, links).unwrap();
+    let (ab, g) = (Vec2::new(0.0, ay), Vec2::new(0.0, -gm));
+    let a1 = mount.to_radians() + s.q[0];
+    PaperAndRigid {
+        p: d.torques(TorqueModel::Paper, s, ab, g, Vec2::zeros()),
+        r: d.torques(TorqueModel::RigidBody, s, ab, g, Vec2::zeros()),
+        scale: torque_scale(&d, s, ab, g, Vec2::zeros()),
+        c12: a1.cos(),
+        c123: (a1 + s.q[1]).cos(),
+    }
+}
+
 proptest! {
     #![proptest_config(config(256))]
 
@@ -63,14 +95,9 @@ proptest! {
         s in joint_state_strategy(),
         ay in -5.0..5.0f64, gm in 0.0..20.0f64,
     ) {
-        let l = leg(1, mount, 0.05, l1, l2);
-        let d = LegDynamics::new(&l, [LinkInertia::end_mass(m1, l1), LinkInertia::end_mass(m2, l2)]).unwrap();
-        let (ab, g) = (Vec2::new(0.0, ay), Vec2::new(0.0, -gm));
-        let p = d.torques(TorqueModel::Paper, &s, ab, g, Vec2::zeros());
-        let r = d.torques(TorqueModel::RigidBody, &s, ab, g, Vec2::zeros());
-        let scale = torque_scale(&d, &s, ab, g, Vec2::zeros());
-        let a1 = mount.to_radians() + s.q[0];
-        let (c12, c123) = (a1.cos(), (a1 + s.q[1]).cos());
+        let links = [LinkInertia::end_mass(m1, l1), LinkInertia::end_mass(m2, l2)];
+        let PaperAndRigid { p, r, scale, c12, c123 } =
+            paper_and_rigid((mount, l1, l2), links, &s, (ay, gm));
         let (s3, w) = (s.q[1].sin(), s.qd[0]);
         assert_torques(p.inertial, r.inertial, scale, 1e-13, "M");
         assert_torques(p.body, r.body, scale, 1e-13, "y_c''");
@@ -92,14 +119,9 @@ proptest! {
         s in joint_state_strategy(),
         ay in -5.0..5.0f64, gm in 0.0..20.0f64,
     ) {
-        let l = leg(1, mount, 0.05, l1, l2);
-        let d = LegDynamics::new(&l, [LinkInertia::uniform_rod(m1, l1), LinkInertia::uniform_rod(m2, l2)]).unwrap();
-        let (ab, g) = (Vec2::new(0.0, ay), Vec2::new(0.0, -gm));
-        let p = d.torques(TorqueModel::Paper, &s, ab, g, Vec2::zeros());
-        let r = d.torques(TorqueModel::RigidBody, &s, ab, g, Vec2::zeros());
-        let scale = torque_scale(&d, &s, ab, g, Vec2::zeros());
-        let a1 = mount.to_radians() + s.q[0];
-        let (c12, c123) = (a1.cos(), (a1 + s.q[1]).cos());
+        let links = [LinkInertia::uniform_rod(m1, l1), LinkInertia::uniform_rod(m2, l2)];
+        let PaperAndRigid { p, r, scale, c12, c123 } =
+            paper_and_rigid((mount, l1, l2), links, &s, (ay, gm));
         let (c3, s3) = (s.q[1].cos(), s.q[1].sin());
         let k = m2 * l1 * l2;
         let dm = Matrix2::new(
