@@ -21,6 +21,14 @@ fn shape_error(text: &str, needle: &str, key: &str, words: &str) {
     assert!(m.contains(words), "{m}");
 }
 
+/// `shape_error` for each case `[from, to, needle, key, words]`: the
+/// template's `from` edited to `to`.
+fn shape_errors(cases: &[[&str; 5]]) {
+    for [from, to, needle, key, words] in cases {
+        shape_error(&edit(from, to), needle, key, words);
+    }
+}
+
 #[test]
 fn an_extra_array_element_is_refused_naming_the_key() {
     for (from, to, key, len) in [
@@ -73,46 +81,56 @@ fn an_extra_array_element_is_refused_naming_the_key() {
 
 #[test]
 fn a_missing_array_element_is_refused_naming_the_key() {
-    shape_error(
-        &edit("foot = [0.01, -0.11, 0.0]", "foot = [0.01, -0.11]"),
-        "foot = [0.01, -0.11]",
-        "legs[3].foot",
-        "invalid length 2, expected an array of 3 numbers",
-    );
-    shape_error(
-        &edit("gravity = [0.0, -9.81]", "gravity = []"),
-        "gravity = []",
-        "dynamics.gravity",
-        "invalid length 0, expected an array of 2 numbers",
-    );
+    shape_errors(&[
+        [
+            "foot = [0.01, -0.11, 0.0]",
+            "foot = [0.01, -0.11]",
+            "foot = [0.01, -0.11]",
+            "legs[3].foot",
+            "invalid length 2, expected an array of 3 numbers",
+        ],
+        [
+            "gravity = [0.0, -9.81]",
+            "gravity = []",
+            "gravity = []",
+            "dynamics.gravity",
+            "invalid length 0, expected an array of 2 numbers",
+        ],
+    ]);
 }
 
 #[test]
 fn a_wrong_type_names_the_key_and_the_element() {
-    shape_error(
-        &edit("side = 0.12", "side = \"abc\""),
-        "side = \"abc\"",
-        "trunk.side",
-        "invalid type: string \"abc\", expected f64",
-    );
-    shape_error(
-        &edit("foot = [0.09, 0.05, 0.0]", "foot = [0.09, \"x\", 0.0]"),
-        "foot = [0.09, \"x\"",
-        "legs[1].foot[2]",
-        "invalid type: string \"x\"",
-    );
-    shape_error(
-        &edit("swing_order = [1, 2, 3]", "swing_order = [1, 2, 3.5]"),
-        "swing_order = ",
-        "gait.swing_order[3]",
-        "invalid type: floating point",
-    );
-    shape_error(
-        &edit("cg = [0.0, 0.0, 0.05]", "cg = 1"),
-        "cg = 1",
-        "start.cg",
-        "invalid type: integer `1`, expected an array of 3 numbers",
-    );
+    shape_errors(&[
+        [
+            "side = 0.12",
+            "side = \"abc\"",
+            "side = \"abc\"",
+            "trunk.side",
+            "invalid type: string \"abc\", expected f64",
+        ],
+        [
+            "foot = [0.09, 0.05, 0.0]",
+            "foot = [0.09, \"x\", 0.0]",
+            "foot = [0.09, \"x\"",
+            "legs[1].foot[2]",
+            "invalid type: string \"x\"",
+        ],
+        [
+            "swing_order = [1, 2, 3]",
+            "swing_order = [1, 2, 3.5]",
+            "swing_order = ",
+            "gait.swing_order[3]",
+            "invalid type: floating point",
+        ],
+        [
+            "cg = [0.0, 0.0, 0.05]",
+            "cg = 1",
+            "cg = 1",
+            "start.cg",
+            "invalid type: integer `1`, expected an array of 3 numbers",
+        ],
+    ]);
 }
 
 #[test]
@@ -138,18 +156,22 @@ fn a_duplicate_key_or_table_is_named() {
 
 #[test]
 fn a_missing_or_unknown_key_is_named() {
-    shape_error(
-        &edit("stroke = 0.03\n", ""),
-        "[gait]",
-        "gait.stroke",
-        "missing field `stroke`",
-    );
-    shape_error(
-        &edit("length = 0.04", "lenght = 0.04"),
-        "lenght",
-        "link1.lenght",
-        "unknown field `lenght`",
-    );
+    shape_errors(&[
+        [
+            "stroke = 0.03\n",
+            "",
+            "[gait]",
+            "gait.stroke",
+            "missing field `stroke`",
+        ],
+        [
+            "length = 0.04",
+            "lenght = 0.04",
+            "lenght",
+            "link1.lenght",
+            "unknown field `lenght`",
+        ],
+    ]);
     let (e, m) = err("");
     assert!(
         matches!(&e, Error::Parse { key, .. } if key == "trunk"),
@@ -159,16 +181,14 @@ fn a_missing_or_unknown_key_is_named() {
 
 #[test]
 fn malformed_toml_names_the_key_on_its_line() {
-    shape_error(
-        &edit("side = 0.12", "side = = 0.12"),
-        "side = =",
-        "trunk.side",
-        "",
-    );
-    shape_error(
-        &edit("blend_k = 1.05", "blend_k = 1.05.3"),
-        "blend_k = 1.05.3",
-        "gait.blend_k",
-        "",
-    );
+    shape_errors(&[
+        ["side = 0.12", "side = = 0.12", "side = =", "trunk.side", ""],
+        [
+            "blend_k = 1.05",
+            "blend_k = 1.05.3",
+            "blend_k = 1.05.3",
+            "gait.blend_k",
+            "",
+        ],
+    ]);
 }
