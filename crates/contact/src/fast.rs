@@ -205,6 +205,20 @@ pub(crate) struct Newton {
     pub converged: bool,
 }
 
+/// `V = sum_i A_i J_i A_i'` over the feet on (`A_i` the foot's six columns
+/// of `a`, `J_i` its projection's Jacobian).
+fn feet_schur(a: &Rows, sets: &[FootSet; MAX_FEET], jac: &[Mat6; MAX_FEET]) -> Mat6 {
+    let mut v = Mat6::zeros();
+    for (i, set) in sets.iter().enumerate() {
+        if !set.on {
+            continue;
+        }
+        let ai = a.fixed_view::<6, 6>(0, 6 * i);
+        v += ai * jac[i] * ai.transpose();
+    }
+    v
+}
+
 /// The semismooth Newton method from the multipliers `lambda` (rows of `a`,
 /// right-hand sides `b`); at most [`MAX_NEWTON`] steps.
 pub(crate) fn newton(a: &Rows, b: &Vec6, sets: &[FootSet; MAX_FEET], lambda: Vec6) -> Newton {
@@ -229,15 +243,7 @@ pub(crate) fn newton(a: &Rows, b: &Vec6, sets: &[FootSet; MAX_FEET], lambda: Vec
                 converged: true,
             };
         }
-        // V = sum_i A_i J_i A_i' (A_i the foot's six columns).
-        let mut v = Mat6::zeros();
-        for (i, set) in sets.iter().enumerate() {
-            if !set.on {
-                continue;
-            }
-            let ai = a.fixed_view::<6, 6>(0, 6 * i);
-            v += ai * jac[i] * ai.transpose();
-        }
+        let mut v = feet_schur(a, sets, &jac);
         let mu = 1e-12 * (1.0 + v.trace()) + 1e-3 * gn.min(1.0);
         for k in 0..6 {
             v[(k, k)] += mu;
@@ -570,14 +576,7 @@ fn newton_lifted(
                 converged: true,
             };
         }
-        let mut v = Mat6::zeros();
-        for (i, set) in sets.iter().enumerate() {
-            if !set.on {
-                continue;
-            }
-            let ai = a.fixed_view::<6, 6>(0, 6 * i);
-            v += ai * jac.feet[i] * ai.transpose();
-        }
+        let mut v = feet_schur(a, sets, &jac.feet);
         if jac.coupled {
             let aw = a * jac.w;
             v += aw * aw.transpose() / jac.d;

@@ -119,23 +119,28 @@ pub(super) fn program(p: &ContactProblem, s: &Setup, var: Variant, kind: Kind) -
     prog
 }
 
+/// The norm of cone `c`'s components of `x` over its coefficient (0 for
+/// a cone of the normal alone).
+fn cone_norm(c: &Cone, x: &VecN) -> Real {
+    if c.nv == 0 {
+        0.0
+    } else {
+        c.v[..c.nv]
+            .iter()
+            .map(|&k| x[k] * x[k])
+            .sum::<Real>()
+            .sqrt()
+            / c.c
+    }
+}
+
 /// The smallest `sigma` (scaled) making every cone of `prog` hold at `x`
 /// (with `N + sigma`), plus one.
 fn sigma_start(prog: &Program, x: &VecN) -> Real {
     let mut need: Real = -Real::INFINITY;
     for c in &prog.cones[..prog.ncones] {
         let n = prog.normal(x, c.foot);
-        let v = if c.nv == 0 {
-            0.0
-        } else {
-            c.v[..c.nv]
-                .iter()
-                .map(|&k| x[k] * x[k])
-                .sum::<Real>()
-                .sqrt()
-                / c.c
-        };
-        need = need.max(v - n);
+        need = need.max(cone_norm(c, x) - n);
     }
     need + 1.0
 }
@@ -204,17 +209,7 @@ pub(super) fn max_margin(p: &ContactProblem, s: &Setup) -> Option<(Real, VecN)> 
         let mut t: Real = 1.0;
         for c in &prog.cones[..prog.ncones] {
             let n = x[6 * c.foot + 2];
-            let v = if c.nv == 0 {
-                0.0
-            } else {
-                c.v[..c.nv]
-                    .iter()
-                    .map(|&k| x[k] * x[k])
-                    .sum::<Real>()
-                    .sqrt()
-                    / c.c
-            };
-            t = t.max((v - n + 1.0) / prog.shift[c.foot]);
+            t = t.max((cone_norm(c, &x) - n + 1.0) / prog.shift[c.foot]);
         }
         x[SHIFT] = t;
     }

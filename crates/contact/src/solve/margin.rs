@@ -8,8 +8,7 @@ use super::barrier::{Kind, T_BIG, max_margin, meets, program};
 use super::fall::{Fall, classify, unbalanced};
 use super::problem::{ContactProblem, FootResult, FootWrenches, SafetyFactor};
 use super::setup::{
-    Factor, Setup, Variant, check, feet_on, foot_sets, line_moment, results, setup, setup_rows,
-    setup_with,
+    Factor, Setup, Variant, answer, check, feet_on, foot_sets, setup, setup_rows, setup_with,
 };
 use super::{MAX_FEET, Method, Solver};
 use crate::fast::{self, FootSet};
@@ -281,14 +280,7 @@ impl Solver {
                 if !x.iter().all(|v| v.is_finite()) {
                     return Err(Error::Solver);
                 }
-                let (feet, residual) = results(p, &s, &x);
-                Ok(FootWrenches {
-                    feet,
-                    residual,
-                    line_moment: line_moment(p, &s),
-                    safety_factor: Some(margin_of(t)),
-                    iterative: true,
-                })
+                Ok(answer(p, &s, &x, Some(margin_of(t)), true))
             }
         }
     }

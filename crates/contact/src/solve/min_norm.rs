@@ -8,8 +8,7 @@ use super::barrier::{GAP, Kind, meets, phase1, program};
 use super::fall::{classify, unbalanced};
 use super::problem::{ContactProblem, Distribution, FootResult, FootWrenches, SafetyFactor};
 use super::setup::{
-    Factor, Setup, Variant, check, feet_on, foot_sets, line_moment, results, setup, setup_rows,
-    setup_with,
+    Factor, Setup, Variant, answer, check, feet_on, foot_sets, setup, setup_rows, setup_with,
 };
 use super::{MAX_FEET, Method, Solver};
 use crate::fast;
@@ -46,14 +45,7 @@ impl Solver {
         // the closed form's point when no limit is).
         let iterative = !meets(&prog, &(s.ln.rows.transpose() * nt.lambda));
         self.active = iterative;
-        let (feet, residual) = results(p, &s, &nt.x);
-        Some(FootWrenches {
-            feet,
-            residual,
-            line_moment: line_moment(p, &s),
-            safety_factor: None,
-            iterative,
-        })
+        Some(answer(p, &s, &nt.x, None, iterative))
     }
 
     fn store(&mut self, s: &Setup, lambda: &Vec6) {
@@ -172,13 +164,6 @@ impl Solver {
         if !x.iter().all(|v| v.is_finite()) {
             return Err(Error::Solver);
         }
-        let (feet, residual) = results(p, &s, &x);
-        Ok(FootWrenches {
-            feet,
-            residual,
-            line_moment: line_moment(p, &s),
-            safety_factor: margin,
-            iterative,
-        })
+        Ok(answer(p, &s, &x, margin, iterative))
     }
 }

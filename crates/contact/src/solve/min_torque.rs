@@ -8,9 +8,7 @@
 use super::barrier::{GAP, Kind, meets, phase1, program};
 use super::fall::{classify, unbalanced};
 use super::problem::{ContactProblem, Distribution, FootWrenches, LegTorque};
-use super::setup::{
-    Factor, Setup, Variant, check, feet_on, foot_sets, line_moment, results, setup, setup_rows,
-};
+use super::setup::{Factor, Setup, Variant, answer, check, feet_on, foot_sets, setup, setup_rows};
 use super::{MAX_FEET, Method, Solver};
 use crate::fast_torque;
 use crate::program::{MatN, NV, Program, Rows, Vec6, VecN};
@@ -152,14 +150,7 @@ impl Solver {
             feet_on(p),
             true,
         );
-        let (feet, residual) = results(p, &s, &nt.x);
-        Some(FootWrenches {
-            feet,
-            residual,
-            line_moment: line_moment(p, &s),
-            safety_factor: None,
-            iterative: true,
-        })
+        Some(answer(p, &s, &nt.x, None, true))
     }
 
     /// The cold (or, after a failed warm call, warm) Newton method of
@@ -307,13 +298,6 @@ impl Solver {
         if !x.iter().all(|v| v.is_finite()) {
             return Err(Error::Solver);
         }
-        let (feet, residual) = results(p, &s, &x);
-        Ok(FootWrenches {
-            feet,
-            residual,
-            line_moment: line_moment(p, &s),
-            safety_factor: None,
-            iterative,
-        })
+        Ok(answer(p, &s, &x, None, iterative))
     }
 }

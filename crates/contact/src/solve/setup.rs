@@ -5,7 +5,7 @@
 //! results (`docs/stability.md`, section 4).
 
 use super::MAX_FEET;
-use super::problem::{ContactProblem, FootResult};
+use super::problem::{ContactProblem, FootResult, FootWrenches, SafetyFactor};
 use crate::fast::FootSet;
 use crate::program::{LeastNorm, NV, Rows, Vec6, VecN, least_norm, least_norm_cholesky};
 use crate::{Error, Real, Vec2, Vec3, Wrench3};
@@ -232,6 +232,26 @@ pub(super) fn foot_sets(p: &ContactProblem, s: &Setup, theta: Real) -> [FootSet;
         }
     }
     sets
+}
+
+/// The answer at the scaled point `x`: its per-foot results, residual and
+/// line moment, with the `safety_factor` found (max-margin) and whether the
+/// iterative path ran.
+pub(super) fn answer(
+    p: &ContactProblem,
+    s: &Setup,
+    x: &VecN,
+    safety_factor: Option<SafetyFactor>,
+    iterative: bool,
+) -> FootWrenches {
+    let (feet, residual) = results(p, s, x);
+    FootWrenches {
+        feet,
+        residual,
+        line_moment: line_moment(p, s),
+        safety_factor,
+        iterative,
+    }
 }
 
 /// The per-foot results of the scaled point `x`.

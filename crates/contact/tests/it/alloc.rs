@@ -1,7 +1,7 @@
 //! The solve allocates nothing (counted per thread by `allocation-counter`).
 
 use crate::common::*;
-use tripod_contact::{Distribution, Foot, Vec3, solve};
+use tripod_contact::{ContactProblem, Distribution, Foot, Vec3, solve};
 
 #[test]
 fn solve_allocates_nothing() {
@@ -39,21 +39,27 @@ fn solve_allocates_nothing() {
     assert!(iterative > 0, "the barrier path ran");
 }
 
-#[test]
-fn warm_solver_and_min_torque_allocate_nothing() {
-    use tripod_contact::{LegTorque, Matrix2, Method, Solver, solve_min_torque};
+/// Twenty ticks on three cups, the CG creeping 1 mm a tick along x, at the
+/// safety factor `s`.
+fn creeping_ticks(s: f64) -> Vec<ContactProblem> {
     let c = cup(0.01, 3.5, 0.5);
     let feet = [
         foot(-0.1, -0.02, c),
         foot(0.1, -0.02, c),
         foot(0.0, 0.12, c),
     ];
-    let ticks: Vec<_> = (0..20)
+    (0..20)
         .map(|k| {
             let com = Vec3::new(0.01 + 0.001 * k as f64, 0.04, 0.05);
-            problem(weight(0.3, com, WALL), feet, 1.5)
+            problem(weight(0.3, com, WALL), feet, s)
         })
-        .collect();
+        .collect()
+}
+
+#[test]
+fn warm_solver_and_min_torque_allocate_nothing() {
+    use tripod_contact::{LegTorque, Matrix2, Method, Solver, solve_min_torque};
+    let ticks = creeping_ticks(1.5);
     let legs = [LegTorque {
         jacobian: Matrix2::new(0.0, -0.1, 0.12, 0.05),
         torque: [0.01, -0.02],
@@ -108,18 +114,7 @@ fn warm_solver_and_min_torque_allocate_nothing() {
 #[test]
 fn warm_max_margin_allocates_nothing() {
     use tripod_contact::{Method, Solver};
-    let c = cup(0.01, 3.5, 0.5);
-    let feet = [
-        foot(-0.1, -0.02, c),
-        foot(0.1, -0.02, c),
-        foot(0.0, 0.12, c),
-    ];
-    let ticks: Vec<_> = (0..20)
-        .map(|k| {
-            let com = Vec3::new(0.01 + 0.001 * k as f64, 0.04, 0.05);
-            problem(weight(0.3, com, WALL), feet, 1.0)
-        })
-        .collect();
+    let ticks = creeping_ticks(1.0);
     let mut solver = Solver::new();
     let mut sampler = Solver::new();
     let mut warm = 0;

@@ -158,42 +158,37 @@ fn clarabel_with(
         row[l.col(i, k).unwrap()] = -1.0;
         row
     };
+    // One cone per foot and limit: the normal row scaled by `scale`, then
+    // the components `comps` of the foot's wrench (none: a nonnegative
+    // normal).
+    let mut cone = |i: usize, scale: Real, comps: &[usize]| {
+        let (r, bb) = normal_row(i, scale);
+        rows.push(r);
+        b.push(bb);
+        for &k in comps {
+            rows.push(comp_row(i, k));
+            b.push(0.0);
+        }
+        cones.push(if comps.is_empty() {
+            NonnegativeConeT(1)
+        } else {
+            SecondOrderConeT(1 + comps.len())
+        });
+    };
     for (i, f) in p.feet.iter().enumerate() {
         let c = &f.contact;
         if !f.in_contact || !c.holding().is_finite() {
             continue;
         }
-        let (r, bb) = normal_row(i, 1.0);
-        rows.push(r);
-        b.push(bb);
-        cones.push(NonnegativeConeT(1));
+        cone(i, 1.0, &[]);
         if c.mu().is_finite() {
-            let (r, bb) = normal_row(i, c.mu());
-            rows.push(r);
-            b.push(bb);
-            rows.push(comp_row(i, 0));
-            b.push(0.0);
-            rows.push(comp_row(i, 1));
-            b.push(0.0);
-            cones.push(SecondOrderConeT(3));
+            cone(i, c.mu(), &[0, 1]);
         }
         if c.tilt_arm() > 0.0 {
-            let (r, bb) = normal_row(i, c.tilt_arm());
-            rows.push(r);
-            b.push(bb);
-            rows.push(comp_row(i, 3));
-            b.push(0.0);
-            rows.push(comp_row(i, 4));
-            b.push(0.0);
-            cones.push(SecondOrderConeT(3));
+            cone(i, c.tilt_arm(), &[3, 4]);
         }
         if c.twist_arm() > 0.0 {
-            let (r, bb) = normal_row(i, c.twist_arm());
-            rows.push(r);
-            b.push(bb);
-            rows.push(comp_row(i, 5));
-            b.push(0.0);
-            cones.push(SecondOrderConeT(2));
+            cone(i, c.twist_arm(), &[5]);
         }
     }
     if margin {
