@@ -46,15 +46,10 @@ pub fn identifier(name: &str) -> String {
 
 /// A number as text that reads back to the same `f64`: the shortest
 /// round-trip decimal, in exponent form below 1e-4 or from 1e15 on (so that
-/// 1e-300 is not 300 zeros); `-0` is written `0`.
+/// 1e-300 is not 300 zeros); `-0` is written `0`. The config's
+/// [`tripod_config::fmt::exact`], the one rule for such numbers.
 pub fn num(x: Real) -> String {
-    if x == 0.0 {
-        "0".to_string()
-    } else if (1e-4..1e15).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
+    tripod_config::fmt::exact(x)
 }
 
 /// A number for a person (comments): rounded to 9 decimals, so that
