@@ -70,18 +70,7 @@ impl AppError {
     /// The message with its causes, on one line (what `report` prints after
     /// `error: `).
     pub fn message(&self) -> String {
-        let mut msg = self.to_string();
-        let mut src = std::error::Error::source(self);
-        while let Some(s) = src {
-            // A cause the message already ends with (`pictures: {cause}`)
-            // is not repeated; its own causes still are.
-            let text = s.to_string();
-            if !msg.ends_with(&text) {
-                msg.push_str(&format!(": {text}"));
-            }
-            src = s.source();
-        }
-        msg
+        tripod_study::error_message(self)
     }
 
     /// Prints the error on stderr (one line, `error: ...`, then its causes;

@@ -106,16 +106,7 @@ pub enum Kind {
 impl Error {
     /// The message with its causes, on one line.
     pub fn message(&self) -> String {
-        let mut msg = self.to_string();
-        let mut src = std::error::Error::source(self);
-        while let Some(s) = src {
-            let text = s.to_string();
-            if !msg.ends_with(&text) {
-                msg.push_str(&format!(": {text}"));
-            }
-            src = s.source();
-        }
-        msg
+        error_message(self)
     }
 
     /// The kind of failure.
@@ -154,4 +145,20 @@ pub(crate) fn sim_err(
             cause,
         },
     }
+}
+
+/// An error's message with its causes, on one line: each cause the message
+/// does not already end with (`pictures: {cause}`) is appended after `: `;
+/// its own causes still are.
+pub fn error_message(e: &dyn std::error::Error) -> String {
+    let mut msg = e.to_string();
+    let mut src = e.source();
+    while let Some(s) = src {
+        let text = s.to_string();
+        if !msg.ends_with(&text) {
+            msg.push_str(&format!(": {text}"));
+        }
+        src = s.source();
+    }
+    msg
 }

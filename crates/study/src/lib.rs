@@ -60,7 +60,7 @@ pub mod sweep;
 
 pub use check::{Checked, check};
 pub(crate) use error::gait_err;
-pub use error::{Error, Kind};
+pub use error::{Error, Kind, error_message};
 pub use fastest::{Fastest, fastest};
 pub use motors::MotorEnvelope;
 pub use onwall::{
