@@ -27,7 +27,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tripod_config::{RobotConfig, paper_robot};
 use tripod_dynamics::{
-    BaseMotion, JointState, LegDynamics, ReactionRule, RneaData, RneaEnv, RneaModel, TipLoad,
+    BaseMotion, JointState, LegDynamics, ReactionRule, RneaChain, RneaData, RneaEnv, TipLoad,
     TorqueModel, TorqueParts, rnea,
 };
 use tripod_geometry::{Real, Vec2, Vec3};
@@ -185,7 +185,7 @@ fn bench_rnea(c: &mut Criterion) {
     let leg = &cfg.robot.legs()[0];
     let dynamics = &ctrl.dynamics().legs()[0];
     let g = cfg.dynamics.gravity;
-    let model = RneaModel::leg(leg, &cfg.dynamics.links[0]).unwrap();
+    let model = RneaChain::leg(leg, &cfg.dynamics.links[0]).unwrap();
     let mut data = RneaData::new(&model);
     let env = RneaEnv {
         base: BaseMotion::default(),

@@ -73,12 +73,12 @@
 mod balance;
 mod fast;
 mod fast_torque;
-mod model;
+mod kinds;
 mod program;
 mod solve;
 
 pub use balance::{Body, Wrench3, required_wrench};
-pub use model::{Contact, Holding, MIN_ARM_RATIO, Pad, SuctionCup, safety};
+pub use kinds::{Contact, Holding, MIN_ARM_RATIO, Pad, SuctionCup, safety};
 pub use solve::{
     ContactProblem, Distribution, Fall, FallMode, Foot, FootResult, FootWrenches, LegTorque,
     MAX_FEET, MIN_TORQUE_DELTA, Method, Quantity, SafetyFactor, Solver, safety_factor,

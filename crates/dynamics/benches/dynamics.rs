@@ -7,7 +7,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tripod_dynamics::{
     BaseMotion, DynamicsData, DynamicsModel, DynamicsParams, JointState, LinkInertia, ReactionRule,
-    RneaData, RneaEnv, RneaModel, RobotState, RobotTorques, TipLoad, TorqueModel, TrunkInertia,
+    RneaChain, RneaData, RneaEnv, RobotState, RobotTorques, TipLoad, TorqueModel, TrunkInertia,
     Vec2, Vec3, rnea, robot_torques,
 };
 use tripod_geometry::LEGS;
@@ -168,7 +168,7 @@ fn bench_leg(c: &mut Criterion) {
     g.bench_function("closed form, paper", |b| {
         b.iter(|| d.torques(TorqueModel::Paper, black_box(&s), ab, grav, foot))
     });
-    let model = RneaModel::leg(leg, &links()).unwrap();
+    let model = RneaChain::leg(leg, &links()).unwrap();
     let mut data = RneaData::new(&model);
     let env = RneaEnv {
         base: BaseMotion {

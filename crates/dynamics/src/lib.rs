@@ -117,7 +117,7 @@ mod robot;
 pub use bearing::JointWrench;
 pub use leg::{JointState, LegDynamics, TorqueParts, TurningTerms, Yaw};
 pub use reactions::{FootInput, ReactionProblem, Reactions, Wrench, solve_reactions};
-pub use rnea::{BaseMotion, RneaData, RneaEnv, RneaModel, SpatialInertia, TipLoad, rnea};
+pub use rnea::{BaseMotion, RneaChain, RneaData, RneaEnv, SpatialInertia, TipLoad, rnea};
 pub use robot::{DynamicsData, DynamicsModel, RobotState, RobotTorques, robot_torques};
 use tripod_geometry::LEGS;
 pub use tripod_geometry::{Matrix2, Named, Real, Vec2, Vec3};
@@ -343,7 +343,7 @@ pub enum Error {
         /// The id expected at that index.
         expected: usize,
     },
-    /// The number of bodies given to an [`RneaModel`] does not match its chain.
+    /// The number of bodies given to an [`RneaChain`] does not match its chain.
     #[error("chain has {expected} {what} but {given} bodies were given")]
     BodyCount {
         /// `rows` or `joints`.
@@ -353,7 +353,7 @@ pub enum Error {
         /// Bodies given.
         given: usize,
     },
-    /// A body of an [`RneaModel`] has an invalid mass property.
+    /// A body of an [`RneaChain`] has an invalid mass property.
     #[error("body of row {row}: {name} is out of range (allowed: {allowed})")]
     BodyParameter {
         /// The chain row (0-based) the body is attached to.
@@ -379,7 +379,7 @@ pub enum Error {
         /// Which input.
         what: &'static str,
     },
-    /// A row of an [`RneaModel`]'s chain has a NaN or infinite parameter.
+    /// A row of an [`RneaChain`]'s chain has a NaN or infinite parameter.
     #[error("chain row {row}: {name} = {value} is not finite")]
     ChainRow {
         /// The row, 0-based.

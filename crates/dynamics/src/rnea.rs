@@ -77,12 +77,12 @@ pub struct RneaEnv {
 /// # Frames
 /// Row `j` of the chain (0-based) produces frame `{j+1}`; the body
 /// `bodies[j]`, if any, is rigidly attached to that frame and moves with it.
-/// For the leg chain of Table 1 ([`RneaModel::leg`]) row 0 is the fixed mount
+/// For the leg chain of Table 1 ([`RneaChain::leg`]) row 0 is the fixed mount
 /// row (no body), row 1 the hip joint (link 1 rides the hip frame), row 2 the
 /// knee joint (link 2 rides the knee frame) and row 3 the fixed foot row (no
 /// body).
 #[derive(Debug, Clone, PartialEq)]
-pub struct RneaModel {
+pub struct RneaChain {
     chain: Chain,
     bodies: Vec<Option<SpatialInertia>>,
 }
@@ -104,7 +104,7 @@ fn check_body(row: usize, b: &SpatialInertia) -> Result<(), Error> {
     Ok(())
 }
 
-impl RneaModel {
+impl RneaChain {
     /// A model with `bodies[j]` attached to the frame after row `j`
     /// (`None`: no body there).
     ///
@@ -146,7 +146,7 @@ impl RneaModel {
     /// body on fixed rows.
     ///
     /// Fails with [`Error::BodyCount`] unless there is one body per joint,
-    /// and as [`RneaModel::new`] for a bad body.
+    /// and as [`RneaChain::new`] for a bad body.
     pub fn per_joint(chain: Chain, bodies: Vec<SpatialInertia>) -> Result<Self, Error> {
         if bodies.len() != chain.joint_count() {
             return Err(Error::BodyCount {
@@ -170,7 +170,7 @@ impl RneaModel {
     /// The leg chain of Table 1 ([`Leg::chain`]) with link 1 on the hip
     /// frame and link 2 on the knee frame ([`SpatialInertia::from_link`]).
     ///
-    /// Fails as [`RneaModel::new`] for a bad link.
+    /// Fails as [`RneaChain::new`] for a bad link.
     pub fn leg(leg: &Leg, links: &[LinkInertia; 2]) -> Result<Self, Error> {
         Self::per_joint(
             leg.chain(),
@@ -212,7 +212,7 @@ pub struct RneaData {
 
 impl RneaData {
     /// A workspace for `model` (allocates; reuse it across passes).
-    pub fn new(model: &RneaModel) -> Self {
+    pub fn new(model: &RneaChain) -> Self {
         let n = model.chain.links().len();
         let z = vec![Vec3::zeros(); n];
         Self {
@@ -320,19 +320,19 @@ fn all_finite(v: &Vec3) -> bool {
 /// A point mass of 2 kg at the end of a 0.5 m arm, horizontal, held against
 /// gravity `-y`: the joint torque is `m g L`.
 /// ```
-/// use tripod_dynamics::{RneaData, RneaEnv, RneaModel, SpatialInertia, rnea};
+/// use tripod_dynamics::{RneaData, RneaEnv, RneaChain, SpatialInertia, rnea};
 /// use nalgebra::Matrix3;
 /// use tripod_geometry::{Chain, DhLink, Vec3};
 /// let chain = Chain::new(vec![DhLink::revolute(0.0, 0.0, 0.0, 0.0)]);
 /// let mass = SpatialInertia { mass: 2.0, com: Vec3::new(0.5, 0.0, 0.0), inertia: Matrix3::zeros() };
-/// let model = RneaModel::per_joint(chain, vec![mass]).unwrap();
+/// let model = RneaChain::per_joint(chain, vec![mass]).unwrap();
 /// let mut data = RneaData::new(&model);
 /// let env = RneaEnv { gravity: Vec3::new(0.0, -9.81, 0.0), ..Default::default() };
 /// let tau = rnea(&model, &mut data, &[0.0], &[0.0], &[0.0], &env).unwrap();
 /// assert!((tau[0] - 2.0 * 9.81 * 0.5).abs() < 1e-12);
 /// ```
 pub fn rnea<'d>(
-    model: &RneaModel,
+    model: &RneaChain,
     data: &'d mut RneaData,
     q: &[Real],
     qd: &[Real],

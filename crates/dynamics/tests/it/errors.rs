@@ -240,7 +240,7 @@ fn chain_row() {
         DhLink::revolute(0.0, 0.1, 0.0, 0.0),
         DhLink::fixed(0.0, Real::NAN, 0.0, 0.0),
     ]);
-    let e = RneaModel::new(chain, vec![None, None]).unwrap_err();
+    let e = RneaChain::new(chain, vec![None, None]).unwrap_err();
     assert_eq!(e.to_string(), "chain row 1: a = NaN is not finite");
 }
 
@@ -271,10 +271,10 @@ fn rnea_overflow() {
 #[test]
 fn body_count() {
     let l = &paper_legs()[0];
-    let e = RneaModel::new(l.chain(), vec![None; 3]).unwrap_err();
+    let e = RneaChain::new(l.chain(), vec![None; 3]).unwrap_err();
     assert_eq!(e.to_string(), "chain has 4 rows but 3 bodies were given");
     let b = SpatialInertia::from_link(&uniform_links()[0]);
-    let e = RneaModel::per_joint(l.chain(), vec![b; 3]).unwrap_err();
+    let e = RneaChain::per_joint(l.chain(), vec![b; 3]).unwrap_err();
     assert_eq!(
         e,
         Error::BodyCount {
@@ -290,14 +290,14 @@ fn body_parameter() {
     let l = &paper_legs()[0];
     let mut b = SpatialInertia::from_link(&uniform_links()[0]);
     b.mass = -1.0;
-    let e = RneaModel::per_joint(l.chain(), vec![b, b]).unwrap_err();
+    let e = RneaChain::per_joint(l.chain(), vec![b, b]).unwrap_err();
     assert_eq!(
         e.to_string(),
         "body of row 1: mass is out of range (allowed: finite, >= 0 kg)"
     );
     let mut b = SpatialInertia::from_link(&uniform_links()[0]);
     b.inertia[(0, 1)] = 1.0;
-    let e = RneaModel::per_joint(l.chain(), vec![b, b]).unwrap_err();
+    let e = RneaChain::per_joint(l.chain(), vec![b, b]).unwrap_err();
     assert!(
         matches!(
             e,
@@ -311,7 +311,7 @@ fn body_parameter() {
     );
     let mut b = SpatialInertia::from_link(&uniform_links()[0]);
     b.com.z = Real::NAN;
-    let e = RneaModel::per_joint(l.chain(), vec![b, b]).unwrap_err();
+    let e = RneaChain::per_joint(l.chain(), vec![b, b]).unwrap_err();
     assert!(
         matches!(
             e,
@@ -325,8 +325,8 @@ fn body_parameter() {
     );
 }
 
-fn leg_rnea() -> (RneaModel, RneaData) {
-    let m = RneaModel::leg(&paper_legs()[0], &uniform_links()).unwrap();
+fn leg_rnea() -> (RneaChain, RneaData) {
+    let m = RneaChain::leg(&paper_legs()[0], &uniform_links()).unwrap();
     let d = RneaData::new(&m);
     (m, d)
 }
@@ -390,7 +390,7 @@ fn rnea_input() {
 #[test]
 fn data_size() {
     let (m, _) = leg_rnea();
-    let other = RneaModel::per_joint(
+    let other = RneaChain::per_joint(
         Chain::new(vec![DhLink::revolute(0.0, 0.1, 0.0, 0.0)]),
         vec![SpatialInertia::from_link(&uniform_links()[0])],
     )

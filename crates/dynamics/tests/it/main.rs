@@ -12,7 +12,7 @@ use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
 use tripod_dynamics::{
     BaseMotion, DynamicsData, DynamicsModel, DynamicsParams, Error, FootInput, JointState,
-    LegDynamics, LinkInertia, ReactionProblem, ReactionRule, RneaData, RneaEnv, RneaModel,
+    LegDynamics, LinkInertia, ReactionProblem, ReactionRule, RneaChain, RneaData, RneaEnv,
     RobotState, RobotTorques, SpatialInertia, TipLoad, TorqueModel, TrunkInertia, Vec2, Vec3,
     Wrench, rnea, robot_torques, solve_reactions,
 };
@@ -81,13 +81,13 @@ fn v3(v: Vec2) -> Vec3 {
 
 /// The generic inverse dynamics of one leg through [`rnea`].
 struct Rnea {
-    model: RneaModel,
+    model: RneaChain,
     data: RneaData,
 }
 
 impl Rnea {
     fn new(leg: &Leg, links: &[LinkInertia; 2]) -> Self {
-        let model = RneaModel::leg(leg, links).unwrap();
+        let model = RneaChain::leg(leg, links).unwrap();
         let data = RneaData::new(&model);
         Self { model, data }
     }

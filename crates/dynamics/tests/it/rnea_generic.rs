@@ -22,7 +22,7 @@ fn body() -> impl Strategy<Value = SpatialInertia> {
 
 /// A random spatial chain: 1 to 4 rows, each revolute or fixed, with
 /// any twist, length, offset and angle, and a body on every row.
-fn chain_strategy() -> impl Strategy<Value = RneaModel> {
+fn chain_strategy() -> impl Strategy<Value = RneaChain> {
     prop::collection::vec(
         (
             any::<bool>(),
@@ -46,11 +46,11 @@ fn chain_strategy() -> impl Strategy<Value = RneaModel> {
             });
             bodies.push(b);
         }
-        RneaModel::new(Chain::new(links), bodies).unwrap()
+        RneaChain::new(Chain::new(links), bodies).unwrap()
     })
 }
 
-fn kinetic_plus_potential(model: &RneaModel, data: &RneaData, g: Vec3) -> Real {
+fn kinetic_plus_potential(model: &RneaChain, data: &RneaData, g: Vec3) -> Real {
     let mut e = 0.0;
     for (j, b) in model.bodies().iter().enumerate() {
         if let Some(b) = b {
@@ -209,7 +209,7 @@ proptest! {
         rows.extend_from_slice(model.chain().links());
         let mut bodies = vec![None];
         bodies.extend_from_slice(model.bodies());
-        let ext = RneaModel::new(Chain::new(rows), bodies).unwrap();
+        let ext = RneaChain::new(Chain::new(rows), bodies).unwrap();
         let rot = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), q0);
         let (acc, g, tip) = (Vector3::from(acc), Vector3::from(g), Vector3::from(tip));
         let env_ext = RneaEnv {
@@ -255,7 +255,7 @@ proptest! {
 fn leg_bodies_ride_the_joint_frames() {
     let l = leg(1, 30.0, hip_offset(), PAPER_L1, PAPER_L2);
     let links = uniform_links();
-    let m = RneaModel::leg(&l, &links).unwrap();
+    let m = RneaChain::leg(&l, &links).unwrap();
     let b = m.bodies();
     assert!(b[0].is_none() && b[1].is_some() && b[2].is_some() && b[3].is_none());
     let mut data = RneaData::new(&m);
@@ -271,7 +271,7 @@ fn leg_bodies_ride_the_joint_frames() {
     assert_relative_eq!(t[0], g[0], max_relative = 1e-13);
     assert_relative_eq!(t[1], g[1], max_relative = 1e-13);
     // Link 2 on the foot frame instead of the knee frame: wrong torques.
-    let shifted = RneaModel::new(
+    let shifted = RneaChain::new(
         l.chain(),
         vec![
             None,

@@ -488,7 +488,7 @@ fn tick_allocates_nothing() {
         }
     }
     let l = &legs[0];
-    let m = RneaModel::leg(l, &uniform_links()).unwrap();
+    let m = RneaChain::leg(l, &uniform_links()).unwrap();
     let mut d = RneaData::new(&m);
     let env = RneaEnv::default();
     let allocations = allocation_counter::measure(|| {

@@ -1,4 +1,4 @@
-//! Contact models: what one foot can hold (`docs/stability.md`, section 3).
+//! Contact kinds (a point, a suction cup, a pad; the config's `legs.contact.model`): what one foot can hold (`docs/stability.md`, section 3).
 
 use crate::{Error, Real};
 
