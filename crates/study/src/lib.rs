@@ -41,7 +41,8 @@
 //!
 //! Crates used here and why: `serde` and `serde_json` (the results' JSON
 //! shapes, one stability line a sample), `rayon` (a sweep's combinations
-//! and an optimisation's population in parallel).
+//! in parallel; an optimisation's population is `tripod-optimize`'s), `csv`
+//! (the sweep's table, quoted as pandas and spreadsheets read it).
 
 mod check;
 pub mod describe;
