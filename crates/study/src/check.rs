@@ -71,16 +71,15 @@ pub fn check(
     } else {
         Contacts::Stop
     };
-    let mut checked = run_checks(&study, run_rate, poses, contacts, alone)?;
-    checked.pose_rate = 1.0 / dt;
-    Ok(checked)
+    run_checks(&study, run_rate, (poses, 1.0 / dt), contacts, alone)
 }
 
-/// The run of [`check`] on a planned and pose-checked `study`.
+/// The run of [`check`] at `rate` Hz on a planned `study` whose poses were
+/// checked (`poses` of them, at `pose_rate` Hz).
 pub(crate) fn run_checks(
     study: &Study<'_>,
     rate: Real,
-    poses: usize,
+    (poses, pose_rate): (usize, Real),
     contacts: Contacts,
     alone: bool,
 ) -> Result<Checked, Error> {
@@ -103,7 +102,7 @@ pub(crate) fn run_checks(
     Ok(Checked {
         first_fall,
         rate,
-        pose_rate: rate,
+        pose_rate,
         poses,
         cycles: study.cycles(),
         samples: ran.samples,

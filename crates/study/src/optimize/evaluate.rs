@@ -16,11 +16,12 @@ pub fn evaluate(cfg: &RobotConfig) -> Result<Metrics, Infeasible> {
     let poses = study
         .check_motion(1.0 / dt)
         .map_err(|e| Infeasible::new(gait(e), 10.0))?;
-    let checked = crate::check::run_checks(&study, 1.0 / dt, poses, Contacts::Mark, false)
-        .map_err(|e| match e {
-            Error::Stability { line, .. } => Infeasible::new(format!("stability: {line}"), 6.0),
-            e => Infeasible::new(e.message(), 10.0),
-        })?;
+    let checked =
+        crate::check::run_checks(&study, 1.0 / dt, (poses, 1.0 / dt), Contacts::Mark, false)
+            .map_err(|e| match e {
+                Error::Stability { line, .. } => Infeasible::new(format!("stability: {line}"), 6.0),
+                e => Infeasible::new(e.message(), 10.0),
+            })?;
     let motors = checked.motors;
     if let Some(report) = &motors
         && let Err(v) = report.verdict()
